@@ -173,6 +173,23 @@ def test_out_of_range_actions_are_clipped_and_counted(env_id):
     assert info["episode_metrics"]["clipped_steps"] > 10
 
 
+@pytest.mark.parametrize("env_id, kwargs", CASES)
+def test_the_observation_holds_the_action_just_applied(env_id, kwargs):
+    # the next step's effort term compares its action with this one: Markov
+    env = gym.make(env_id, **kwargs).unwrapped
+    env.reset(seed=0)
+    names = list(env.observation_names)
+    idx = [names.index(f"{a}.previous_action") for a in env.actuated]
+    rng = np.random.default_rng(0)
+    for _ in range(3):
+        action = rng.uniform(-1.5, 1.5, size=len(env.actuated)).astype(np.float32)
+        obs, reward, *_, info = env.step(action)
+        np.testing.assert_array_equal(obs[idx], np.clip(action, -1, 1))
+    # a repeated action costs no effort
+    _, _, *_, info = env.step(obs[idx])
+    assert info["reward_terms"]["effort"] == 0.0
+
+
 @pytest.mark.parametrize("env_id", BOTH)
 def test_wrong_action_shape_is_a_clear_error(env_id):
     env = gym.make(env_id).unwrapped

@@ -368,11 +368,12 @@ class CraneEnv(gym.Env):
         self._simulate(commands)
         self._steps += 1
         self._time = self._steps * self.control_dt
+        # the observation holds the action just applied (the next effort term's reference)
+        self._last_action = clipped
 
         obs = self._observation()
         amp = self._swing()
         err = self._position_error()
-        self._last_action = clipped
         dt = self.control_dt
         w_swing, w_position, w_effort = self._weights
         amp_deg = amp * self.SWING_REWARD_SCALE
