@@ -30,3 +30,7 @@ register(
     id="crane_envs/BeamSpringMass-v0",
     entry_point="crane_envs.envs.benchmark:BeamSpringMassEnv",
 )
+register(
+    id="crane_envs/ShaperDesign-v0",
+    entry_point="crane_envs.envs.shaper_design:ShaperDesignEnv",
+)
