@@ -297,6 +297,10 @@ class CraneEnv(gym.Env):
         """Time at which every raw reference pulse has ended (s)."""
         return self._reference_duration
 
+    def position_error(self) -> float:
+        """Distance of the suspension point (and the hoist) from the move's target now (m)."""
+        return float(self._position_error())
+
     @property
     def time(self) -> float:
         """Simulated time since reset (s)."""
