@@ -92,7 +92,8 @@ def _add_compare_arguments(parser: argparse.ArgumentParser) -> None:
         "--policies",
         action="append",
         metavar="NAME",
-        help="policies to compare, comma-separated or repeated; each is run on the envs "
+        help="analytical policies to compare, comma-separated or repeated (learned agents: "
+        "--agents, --no-agents); each is run on the envs "
         f"that offer it. Allowed: {', '.join(all_policies)}. Default: planar "
         f"{','.join(ev.DEFAULT_POLICIES[ev.PLANAR_ID])}; tower "
         f"{','.join(ev.DEFAULT_POLICIES[ev.TOWER_ID])} (on the tower, unshaped is the "
@@ -136,6 +137,18 @@ def _add_compare_arguments(parser: argparse.ArgumentParser) -> None:
         metavar="DIR",
         help="output folder for results.csv, results.json, summary.md and the plots "
         "(default: results)",
+    )
+    parser.add_argument(
+        "--agents",
+        action="append",
+        metavar="DIR",
+        type=Path,
+        help="learned agents' run folders (agents.train) to compare, repeatable "
+        "(default: the shipped agents in agents/models, if the train extra is installed); "
+        "SB3 archives may carry pickled objects: trusted folders only",
+    )
+    parser.add_argument(
+        "--no-agents", action="store_true", help="compare the analytical policies only"
     )
     parser.add_argument("--no-plots", action="store_true", help="do not write the PNG plots")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
@@ -376,6 +389,15 @@ def _run_compare(args: argparse.Namespace, parser: argparse.ArgumentParser) -> i
         drives=drives,
         ei_vtol=args.ei_vtol,
     )
+    plugin_notes: list[str] = []
+    if not args.no_agents:
+        try:
+            learned, plugin_notes = ev.plugin_policy_specs(args.agents)
+        except (ImportError, ValueError) as exc:
+            parser.error(f"--agents: {exc}")
+        specs += [s for s in learned if any(s.applies_to(e) for e in envs)]
+    for note in plugin_notes:
+        print(note, file=sys.stderr)
     result = ev.evaluate(specs, scenarios, progress=not args.no_progress)
     out: Path = args.out
     out.mkdir(parents=True, exist_ok=True)

@@ -66,6 +66,7 @@ __all__ = [
     "DRIVES",
     "IDENTIFIER_COLUMNS",
     "PLANAR_ID",
+    "POLICY_PLUGINS",
     "SCENARIO_SETS",
     "TOWER_ID",
     "UNITS",
@@ -87,6 +88,8 @@ __all__ = [
     "nominal_scenarios",
     "paired_comparison",
     "planar_policy_specs",
+    "plugin_policy_specs",
+    "policy_specs",
     "read_json",
     "record_traces",
     "rollout",
@@ -579,6 +582,9 @@ class PolicySpec:
         The only env the spec applies to (default: every env).
     description : str
         One line for the reports.
+    drives : sequence of str, optional
+        The only drives (``"ideal"``, ``"realistic"``) the spec is evaluated
+        on, e.g. those a learned agent was trained for (default: every drive).
     """
 
     name: str
@@ -586,14 +592,18 @@ class PolicySpec:
     env_kwargs: Any = ()
     env_id: str | None = None
     description: str = ""
+    drives: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
-        """Freeze ``env_kwargs``."""
+        """Freeze ``env_kwargs`` and ``drives``."""
         object.__setattr__(self, "env_kwargs", _items(self.env_kwargs))
+        object.__setattr__(self, "drives", tuple(self.drives))
 
-    def applies_to(self, env_id: str) -> bool:
-        """Whether the spec is evaluated on ``env_id``."""
-        return self.env_id is None or self.env_id == env_id
+    def applies_to(self, env_id: str, drive: str | None = None) -> bool:
+        """Whether the spec is evaluated on ``env_id`` (with ``drive``, if given)."""
+        if self.env_id is not None and self.env_id != env_id:
+            return False
+        return drive is None or not self.drives or drive in self.drives
 
 
 _SINGLE_INPUT = tuple(n for n in SHAPERS if n not in ("zvdn", "si"))  # zvdn(n=1) is zvd
@@ -707,6 +717,60 @@ _POLICY_TABLES: dict[str, Callable[[float], dict[str, PolicySpec]]] = {
     PLANAR_ID: planar_policy_specs,
     TOWER_ID: tower_policy_specs,
 }
+
+
+POLICY_PLUGINS = "crane_shaping.policies"
+"""Entry point group of packages that add policies to the comparison (``agents`` does).
+
+Each entry point is a callable ``f(paths or None) -> list[PolicySpec]``.
+"""
+
+
+def plugin_policy_specs(
+    paths: Sequence[str | Path] | None = None,
+) -> tuple[list[PolicySpec], list[str]]:
+    """Policy specs from the :data:`POLICY_PLUGINS` entry points (the learned agents).
+
+    Parameters
+    ----------
+    paths : sequence of path, optional
+        Passed to each plugin (for ``agents``: run folders; default its
+        shipped agents).
+
+    Returns
+    -------
+    specs : list of PolicySpec
+    notes : list of str
+        One line per plugin skipped because its optional dependencies are
+        missing (only when ``paths`` is None; with ``paths`` the ImportError
+        is raised).
+    """
+    from importlib.metadata import entry_points
+
+    specs: list[PolicySpec] = []
+    notes: list[str] = []
+    for ep in sorted(entry_points(group=POLICY_PLUGINS), key=lambda e: e.name):
+        try:
+            specs += list(ep.load()(paths))
+        except ImportError as exc:
+            if paths is not None:
+                raise
+            notes.append(f"policies of {ep.name!r} skipped: {exc}")
+    return specs, notes
+
+
+def policy_specs(env_id: str, ei_vtol: float = DEFAULT_EI_VTOL) -> dict[str, PolicySpec]:
+    """Baseline policies available on ``env_id``, by name (the planar or the tower table).
+
+    Raises
+    ------
+    ValueError
+        For an env without a policy table (the message lists those with one).
+    """
+    if env_id not in _POLICY_TABLES:
+        raise ValueError(f"no baseline policies for {env_id!r}; envs: {list(_POLICY_TABLES)}")
+    return _POLICY_TABLES[env_id](ei_vtol)
+
 
 DRIVES: dict[str, dict[str, Any]] = {"ideal": {"ideal_drive": True}, "realistic": {}}
 """Nominal env keyword arguments of each drive: ``ideal`` (velocity follows the command at
@@ -936,7 +1000,7 @@ def _jobs(
 ) -> Iterator[tuple[PolicySpec, Scenario]]:
     for spec in policies:
         for sc in scenarios:
-            if spec.applies_to(sc.env_id):
+            if spec.applies_to(sc.env_id, sc.drive):
                 yield spec, sc
 
 
@@ -1132,7 +1196,7 @@ def record_traces(policies: Sequence[PolicySpec], scenario: Scenario) -> dict[st
     """
     out: dict[str, Rollout] = {}
     for spec in policies:
-        if not spec.applies_to(scenario.env_id):
+        if not spec.applies_to(scenario.env_id, scenario.drive):
             continue
         nominal_kwargs = {**scenario.nominal_env_kwargs(), **dict(spec.env_kwargs)}
         nominal_env = make_env(scenario.env_id, **nominal_kwargs)
