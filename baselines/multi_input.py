@@ -126,7 +126,21 @@ class ModalModelLike(Protocol):
         ...
 
 
+_MODEL_ATTRIBUTES = ("frequencies", "damping_ratios", "input_gains", "input_names", "input_index")
+
+
+def _check_model(model: Any) -> None:
+    """Raise :class:`TypeError` unless ``model`` has the attributes of a modal model."""
+    missing = [a for a in _MODEL_ATTRIBUTES if not hasattr(model, a)]
+    if missing:
+        raise TypeError(
+            f"modal_model must be a ModalModel (or have its attributes); "
+            f"{type(model).__name__} lacks {missing}"
+        )
+
+
 def _mode_index(model: ModalModelLike, mode: int | str) -> int:
+    _check_model(model)
     p = len(model.frequencies)
     if isinstance(mode, str):
         names = tuple(model.mode_names)
@@ -190,7 +204,12 @@ class MultiInputShaper:
             names = tuple(str(k) for k in shapers)
             seqs = tuple(shapers.values())
         else:
-            seqs = tuple(shapers)
+            try:
+                seqs = tuple(shapers)
+            except TypeError:
+                raise TypeError(
+                    f"shapers must be a mapping or a sequence of Shaper, got {shapers!r}"
+                ) from None
             names = (
                 tuple(f"input{i}" for i in range(len(seqs)))
                 if input_names is None
@@ -456,7 +475,10 @@ def multi_input_vector_diagram(
     MultiInputVectorDiagram
     """
     m = _mode_index(modal_model, mode)
-    w = float(modal_model.frequencies[m]) if omega is None else float(omega)
+    try:
+        w = float(modal_model.frequencies[m]) if omega is None else float(omega)
+    except (TypeError, ValueError):
+        raise ValueError(f"omega must be finite and > 0 rad/s, got {omega!r}") from None
     if not (math.isfinite(w) and w > 0.0):
         raise ValueError(f"omega must be finite and > 0 rad/s, got {omega!r}")
     z = float(modal_model.damping_ratios[m])
@@ -551,6 +573,8 @@ def scale_by_input_gains(
     """
     if dc_gain not in ("primary", "modal"):
         raise ValueError(f"dc_gain must be 'primary' or 'modal', got {dc_gain!r}")
+    if not isinstance(sequences, Mapping):
+        raise TypeError(f"sequences must be a mapping of input name to Shaper, got {sequences!r}")
     if not sequences:
         raise ValueError("sequences must hold at least one input")
     m = _mode_index(modal_model, mode)
@@ -561,6 +585,8 @@ def scale_by_input_gains(
         raise ValueError(f"primary must be one of the sequences' inputs, got {prim!r}")
     scaled: dict[str, Shaper] = {}
     for name, seq in sequences.items():
+        if not isinstance(seq, Shaper):
+            raise TypeError(f"sequences[{name!r}] must be a Shaper, got {type(seq).__name__}")
         g = float(row[modal_model.input_index(name)])
         if g == 0.0:
             if np.any(seq.amplitudes != 0.0):
@@ -587,6 +613,7 @@ def scale_by_input_gains(
 def _primary_secondary(
     modal_model: ModalModelLike, primary: str | int, secondary: str | int, mode: int | str
 ) -> tuple[int, int, int, float, float]:
+    _check_model(modal_model)
     p = modal_model.input_index(primary)
     s = modal_model.input_index(secondary)
     if p == s:
@@ -1058,6 +1085,7 @@ def solve_multi_input(
     ValueError
         For malformed arguments.
     """
+    _check_model(modal_model)
     k = len(modal_model.input_names)
     gains_all = np.asarray(modal_model.input_gains, dtype=float)
     mode_idx = (
@@ -1091,7 +1119,15 @@ def solve_multi_input(
     if isinstance(derivatives, (int, np.integer)) and not isinstance(derivatives, bool):
         derivs = [int(derivatives)] * len(mode_idx)
     else:
-        derivs = [int(d) for d in derivatives]  # type: ignore[union-attr]
+        try:
+            given = list(derivatives)  # type: ignore[arg-type]
+        except TypeError:
+            raise ValueError(
+                f"derivatives must be an integer or one integer per mode, got {derivatives!r}"
+            ) from None
+        if any(isinstance(d, bool) or not isinstance(d, (int, np.integer)) for d in given):
+            raise ValueError(f"derivatives must be integers, got {derivatives!r}")
+        derivs = [int(d) for d in given]
         if len(derivs) != len(mode_idx):
             raise ValueError(
                 f"derivatives must have {len(mode_idx)} entries (one per mode), got {len(derivs)}"
@@ -1100,7 +1136,12 @@ def solve_multi_input(
         raise ValueError(f"derivatives must be >= 0, got {derivatives!r}")
     bnd_arr = None if amplitude_bounds is None else amplitude_bounds
     if bnd_arr is not None and not isinstance(bnd_arr, Mapping):
-        shape = np.shape(np.asarray(bnd_arr, dtype=float))
+        try:
+            shape = np.shape(np.asarray(bnd_arr, dtype=float))
+        except (TypeError, ValueError):
+            raise ValueError(
+                f"amplitude_bounds must be a (lo, hi) pair or one pair per input, got {bnd_arr!r}"
+            ) from None
         if shape == (2,):
             pair = np.asarray(bnd_arr, dtype=float)
             bnd_arr = [(float(pair[0]), float(pair[1]))] * k
@@ -1114,17 +1155,32 @@ def solve_multi_input(
     )
     bounds: list[tuple[float, float]] = []
     for name, b in zip(modal_model.input_names, bounds_list, strict=True):
-        lo, hi = float(b[0]), float(b[1])
+        try:
+            lo, hi = (float(v) for v in b)
+        except (TypeError, ValueError):
+            raise ValueError(
+                f"amplitude_bounds[{name!r}] must be a (lo, hi) pair, got {b!r}"
+            ) from None
         if math.isnan(lo) or math.isnan(hi) or lo > hi:
             raise ValueError(f"amplitude_bounds[{name!r}] must satisfy lo <= hi, got {b!r}")
         bounds.append((lo, hi))
+    if isinstance(fixed_start, (str, bytes)) or not isinstance(fixed_start, Collection):
+        raise TypeError(
+            f"fixed_start must be a collection of input names or indices, got {fixed_start!r}"
+        )
     fixed = sorted({modal_model.input_index(f) for f in fixed_start})
     for f in fixed:
         if counts[f] == 0:
             raise ValueError(f"fixed_start input {modal_model.input_names[f]!r} has no impulses")
-    if isinstance(n_starts, bool) or int(n_starts) != n_starts or n_starts < 1:
+    if isinstance(n_starts, bool) or not isinstance(n_starts, (int, np.integer)) or n_starts < 1:
         raise ValueError(f"n_starts must be an integer >= 1, got {n_starts!r}")
-    if not (math.isfinite(tol) and tol > 0.0):
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise ValueError(f"seed must be an integer >= 0, got {seed!r}")
+    try:
+        tol_ok = math.isfinite(tol) and tol > 0.0
+    except TypeError:
+        tol_ok = False
+    if not tol_ok:
         raise ValueError(f"tol must be finite and > 0, got {tol!r}")
     for i, name in enumerate(modal_model.input_names):
         if counts[i] == 0 and rigid[i] != 0.0:
@@ -1151,7 +1207,10 @@ def solve_multi_input(
     gains = gains_all[mode_idx]
     # Amplitude scale of each input, for conditioning.
     alphas = np.ones(k)
-    net = np.abs(gains @ rigid)
+    with np.errstate(over="ignore", invalid="ignore"):
+        net = np.abs(gains @ rigid)
+    if not np.all(np.isfinite(net)):
+        raise ValueError(f"rigid_body {rigid.tolist()} times the input gains overflows")
     for i in range(k):
         lo, hi = bounds[i]
         finite = [abs(v) for v in (lo, hi) if math.isfinite(v) and v != 0.0]
@@ -1167,7 +1226,10 @@ def solve_multi_input(
     if max_duration is None:
         t_max = 4.0 * t_conv
     else:
-        t_max = float(max_duration)
+        try:
+            t_max = float(max_duration)
+        except (TypeError, ValueError):
+            t_max = math.nan
         if not (math.isfinite(t_max) and t_max > 0.0):
             raise ValueError(f"max_duration must be finite and > 0 s, got {max_duration!r}")
     theta_max = t_max * float(np.min(omegas))

@@ -96,6 +96,9 @@ __all__ = [
 
 FloatArray = NDArray[np.float64]
 
+#: Largest number of derivative constraints of :func:`zvdn` (its binomial amplitudes
+#: stay within the float range).
+_ZVDN_MAX = 1000
 #: Relative tolerance under which two impulse times are merged into one.
 _MERGE_RTOL = 1e-12
 #: Relative excess over the tolerance that an SI shaper's vibration may reach in its band.
@@ -145,6 +148,42 @@ def _merge_impulses(
     return np.asarray(out_a), np.asarray(out_t)
 
 
+def _float_array(value: ArrayLike, name: str) -> FloatArray:
+    """Return ``value`` as an at-least-1-D float array; a non-numeric value names ``name``."""
+    if np.iscomplexobj(value):
+        raise TypeError(f"{name} must be real numbers, got {value!r}")
+    try:
+        return np.atleast_1d(np.array(value, dtype=float))
+    except (TypeError, ValueError):
+        raise TypeError(f"{name} must be an array of real numbers, got {value!r}") from None
+
+
+def _check_shaper(shaper: Any) -> None:
+    """Raise :class:`TypeError` unless ``shaper`` is a :class:`Shaper`."""
+    if not isinstance(shaper, Shaper):
+        raise TypeError(f"shaper must be a Shaper, got {type(shaper).__name__}")
+
+
+def _check_span(omega: float, shaper: Shaper, name: str = "omega") -> None:
+    """Raise :class:`ValueError` if ``omega`` times the shaper's duration overflows."""
+    with np.errstate(over="ignore"):
+        span = omega * shaper.duration
+    if not math.isfinite(span):
+        raise ValueError(
+            f"{name} = {omega!r} rad/s times the shaper's duration ({shaper.duration!r} s) "
+            "overflows; the vibration is not defined in floating point"
+        )
+
+
+def _finite_times(times: FloatArray, omega: float) -> FloatArray:
+    """Return impulse times (s) if they are finite, else a :class:`ValueError` naming omega."""
+    if not np.all(np.isfinite(times)):
+        raise ValueError(
+            f"omega = {omega!r} rad/s is too small: the impulse times overflow the float range"
+        )
+    return times
+
+
 @dataclass(frozen=True, eq=False, repr=False)
 class Shaper:
     r"""A sequence of impulses, the input shaper convolved with a reference command.
@@ -179,8 +218,8 @@ class Shaper:
     times: FloatArray
 
     def __init__(self, amplitudes: ArrayLike, times: ArrayLike) -> None:
-        a = np.atleast_1d(np.array(amplitudes, dtype=float))
-        t = np.atleast_1d(np.array(times, dtype=float))
+        a = _float_array(amplitudes, "amplitudes")
+        t = _float_array(times, "times")
         if a.ndim != 1:
             raise ValueError(f"amplitudes must be one-dimensional, got shape {a.shape}")
         if t.ndim != 1:
@@ -257,10 +296,17 @@ class Shaper:
 
     def scaled(self, factor: float) -> Shaper:
         """Shaper with every amplitude multiplied by ``factor``."""
-        f = float(factor)
+        try:
+            f = float(factor)
+        except (TypeError, ValueError):
+            raise TypeError(f"factor must be a real number, got {factor!r}") from None
         if not math.isfinite(f):
             raise ValueError(f"factor must be finite, got {factor!r}")
-        return Shaper(self.amplitudes * f, self.times)
+        with np.errstate(over="ignore"):
+            amplitudes = self.amplitudes * f
+        if not np.all(np.isfinite(amplitudes)):
+            raise ValueError(f"factor {factor!r} makes the amplitudes overflow")
+        return Shaper(amplitudes, self.times)
 
     def normalized(self) -> Shaper:
         """Shaper scaled so that its amplitudes sum to one.
@@ -372,8 +418,11 @@ def residual_vibration(shaper: Shaper, omega: ArrayLike, zeta: float = 0.0) -> f
     >>> round(residual_vibration(zv(2.0), 2.0), 12)
     0.0
     """
+    _check_shaper(shaper)
     w = check_frequencies(omega, "omega")
     z = check_zeta(zeta)
+    if w.size:
+        _check_span(float(np.max(w)), shaper)
     v = np.abs(_shifted_sum(shaper.amplitudes, shaper.times, w, z))
     if w.ndim == 0:
         return float(v)
@@ -429,13 +478,18 @@ def sensitivity_curve(
     -------
     SensitivityCurve
     """
+    _check_shaper(shaper)
     w0 = check_positive(omega, "omega")
     z = check_zeta(zeta)
-    lo, hi = (float(v) for v in ratio_range)
+    try:
+        lo, hi = (float(v) for v in ratio_range)
+    except (TypeError, ValueError):
+        raise ValueError(f"ratio_range must be (lo, hi), got {ratio_range!r}") from None
     if not (math.isfinite(lo) and math.isfinite(hi) and 0.0 <= lo < hi):
         raise ValueError(f"ratio_range must satisfy 0 <= lo < hi, got {ratio_range!r}")
-    if int(n_points) < 2:
-        raise ValueError(f"n_points must be >= 2, got {n_points!r}")
+    if isinstance(n_points, bool) or not isinstance(n_points, (int, np.integer)) or n_points < 2:
+        raise ValueError(f"n_points must be an integer >= 2, got {n_points!r}")
+    _check_span(hi * w0, shaper, "ratio_range[1] * omega")
     r = np.linspace(lo, hi, int(n_points))
     w = r * w0
     return SensitivityCurve(r, w, residual_vibration(shaper, w, z), z)
@@ -498,9 +552,11 @@ def insensitivity_band(
     -------
     InsensitivityBand
     """
+    _check_shaper(shaper)
     w0 = check_positive(omega, "omega")
     z = check_zeta(zeta)
     v_tol = check_fraction(vtol, "vtol")
+    _check_span(w0 * 1002.0, shaper, "omega (times the scan's 1000-fold reach)")
     limit = v_tol * (1.0 + _BAND_RTOL)
 
     def excess(r: float) -> float:
@@ -648,8 +704,10 @@ def vector_diagram(shaper: Shaper, omega: float, zeta: float = 0.0) -> VectorDia
     >>> abs(d.resultant) < 1e-15
     True
     """
+    _check_shaper(shaper)
     w = check_positive(omega, "omega")
     z = check_zeta(zeta)
+    _check_span(w, shaper)
     t = shaper.times
     mags = shaper.amplitudes * np.exp(-z * w * (t[-1] - t))
     angles = w * math.sqrt(1.0 - z * z) * t
@@ -663,7 +721,14 @@ def vector_diagram(shaper: Shaper, omega: float, zeta: float = 0.0) -> VectorDia
 def _damped(omega: float, zeta: float) -> tuple[float, float]:
     """Return (K, damped period T_d in s) for a mode."""
     root = math.sqrt(1.0 - zeta * zeta)
-    return math.exp(-zeta * math.pi / root), 2.0 * math.pi / (omega * root)
+    denominator = omega * root
+    td = 2.0 * math.pi / denominator if denominator > 0.0 else math.inf
+    if not math.isfinite(td):
+        raise ValueError(
+            f"omega = {omega!r} rad/s (zeta = {zeta!r}) is too small: the damped period "
+            "overflows the float range"
+        )
+    return math.exp(-zeta * math.pi / root), td
 
 
 def zvdn(omega: float, zeta: float = 0.0, n: int = 1) -> Shaper:
@@ -695,14 +760,16 @@ def zvdn(omega: float, zeta: float = 0.0, n: int = 1) -> Shaper:
     """
     w = check_positive(omega, "omega")
     z = check_zeta(zeta)
-    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 0:
-        raise ValueError(f"n must be an integer >= 0, got {n!r}")
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or not 0 <= n <= _ZVDN_MAX:
+        raise ValueError(f"n must be an integer in [0, {_ZVDN_MAX}], got {n!r}")
     k, td = _damped(w, z)
     m = int(n) + 1
     i = np.arange(m + 1)
     binom = np.array([math.comb(m, int(j)) for j in i], dtype=float)
     amps = binom * k**i / (1.0 + k) ** m
-    return Shaper(amps, i * td / 2.0)
+    with np.errstate(over="ignore"):
+        times = np.asarray(i * td / 2.0, dtype=np.float64)
+    return Shaper(amps, _finite_times(times, w))
 
 
 def zv(omega: float, zeta: float = 0.0) -> Shaper:
@@ -936,9 +1003,12 @@ def _solve_hump_at(
     def fun(x: FloatArray) -> FloatArray:
         return _hump_residuals(x, spec, zeta, vtol)[0]
 
-    sol = optimize.least_squares(
-        fun, x0, method="lm", xtol=1e-15, ftol=1e-15, gtol=1e-15, max_nfev=100
-    )
+    try:
+        sol = optimize.least_squares(
+            fun, x0, method="lm", xtol=1e-15, ftol=1e-15, gtol=1e-15, max_nfev=100
+        )
+    except ValueError:  # a start whose residuals overflow (damping near 1): no solution here
+        return None
     res, amps, taus, rz, _ = _hump_residuals(sol.x, spec, zeta, vtol)
     if not np.all(np.isfinite(res)) or np.max(np.abs(res)) > 1e-12:
         return None
@@ -1009,7 +1079,9 @@ def _hump_shaper(kind: str, omega: float, zeta: float, vtol: float) -> Shaper:
     z = check_zeta(zeta)
     v = check_fraction(vtol, "vtol")
     amps, taus = _hump_normalized(kind, z, v)
-    return Shaper(np.asarray(amps), np.asarray(taus) / w)
+    with np.errstate(over="ignore"):
+        times = np.asarray(taus) / w
+    return Shaper(np.asarray(amps), _finite_times(times, w))
 
 
 def ei(omega: float, zeta: float = 0.0, vtol: float = 0.05) -> Shaper:
@@ -1162,26 +1234,29 @@ _UM_ZVD_GUESS = (0.0, 0.08945, 0.36613, 0.64277, 0.73228)
 def _um_residuals(x: FloatArray, zeta: float, n_derivatives: int) -> FloatArray:
     taus = np.concatenate(([0.0], x))
     amps = (-1.0) ** np.arange(taus.size)
+    res: list[float] = []
     with np.errstate(over="ignore", invalid="ignore"):
         e = np.exp(taus * _mu(zeta))
-    res: list[float] = []
-    for d in range(n_derivatives + 1):
-        h = np.sum(amps * taus**d * e)
-        res.extend((h.real, h.imag))
+        for d in range(n_derivatives + 1):
+            h = np.sum(amps * taus**d * e)
+            res.extend((h.real, h.imag))
     return np.asarray(res)
 
 
 def _solve_um_at(zeta: float, x0: FloatArray, n_der: int) -> FloatArray | None:
-    sol = optimize.least_squares(
-        _um_residuals,
-        x0,
-        args=(zeta, n_der),
-        method="lm",
-        xtol=1e-15,
-        ftol=1e-15,
-        gtol=1e-15,
-        max_nfev=100,
-    )
+    try:
+        sol = optimize.least_squares(
+            _um_residuals,
+            x0,
+            args=(zeta, n_der),
+            method="lm",
+            xtol=1e-15,
+            ftol=1e-15,
+            gtol=1e-15,
+            max_nfev=100,
+        )
+    except ValueError:  # a start whose residuals overflow (damping near 1): no solution here
+        return None
     res = _um_residuals(sol.x, zeta, n_der)
     t = np.concatenate(([0.0], sol.x))
     if not np.all(np.isfinite(res)) or np.max(np.abs(res)) > 1e-12 or np.any(np.diff(t) <= 0.0):
@@ -1218,7 +1293,9 @@ def _um_shaper(kind: str, omega: float, zeta: float) -> Shaper:
     w = check_positive(omega, "omega")
     z = check_zeta(zeta)
     taus = np.asarray(_um_normalized(kind, z))
-    return Shaper((-1.0) ** np.arange(taus.size), taus / w)
+    with np.errstate(over="ignore"):
+        times = taus / w
+    return Shaper((-1.0) ** np.arange(taus.size), _finite_times(times, w))
 
 
 def um_zv(omega: float, zeta: float = 0.0) -> Shaper:
@@ -1472,11 +1549,17 @@ def si_band(
         raise ValueError(f"omega_high must be > omega_low, got {omega_low!r}, {omega_high!r}")
     z = check_zeta(zeta)
     v = check_fraction(vtol, "vtol")
-    if isinstance(max_impulses, bool) or int(max_impulses) != max_impulses or max_impulses < 2:
+    if (
+        isinstance(max_impulses, bool)
+        or not isinstance(max_impulses, (int, np.integer))
+        or max_impulses < 2
+    ):
         raise ValueError(f"max_impulses must be an integer >= 2, got {max_impulses!r}")
     w = 0.5 * (lo + hi)
     amps, taus = _si_normalized(z, v, lo / w, hi / w, int(max_impulses))
-    return Shaper(np.asarray(amps), np.asarray(taus) / w)
+    with np.errstate(over="ignore"):
+        times = np.asarray(taus) / w
+    return Shaper(np.asarray(amps), _finite_times(times, w))
 
 
 def si(
@@ -1517,7 +1600,10 @@ def si(
     Shaper
     """
     w = check_positive(omega, "omega")
-    width = float(insensitivity)
+    try:
+        width = float(insensitivity)
+    except (TypeError, ValueError):
+        raise ValueError(f"insensitivity must lie in (0, 2), got {insensitivity!r}") from None
     if not (math.isfinite(width) and 0.0 < width < 2.0):
         raise ValueError(f"insensitivity must lie in (0, 2), got {insensitivity!r}")
     return si_band(
