@@ -53,14 +53,23 @@ class DomainRandomization(gym.Env):
         self, env_id: str, ranges: Mapping[str, tuple[float, float]], **env_kwargs: Any
     ) -> None:
         super().__init__()
-        unknown = sorted(set(ranges) - set(RANDOMIZABLE))
+        if not isinstance(env_id, str):
+            raise TypeError(f"env_id must be a registered env id (str), got {env_id!r}")
+        if env_id not in gym.registry:
+            raise ValueError(f"env_id {env_id!r} is not registered (import crane_envs first?)")
+        if not isinstance(ranges, Mapping):
+            raise TypeError(f"ranges must be a mapping of parameter to (low, high), got {ranges!r}")
+        unknown = sorted(set(ranges) - set(RANDOMIZABLE), key=repr)
         if unknown:
             raise ValueError(f"ranges has unknown parameters {unknown}; known: {RANDOMIZABLE}")
         if "frequency_error" in ranges and "cable_length" in ranges:
             raise ValueError("ranges may hold frequency_error or cable_length, not both")
         checked: dict[str, tuple[float, float]] = {}
         for name, bounds in ranges.items():
-            lo, hi = (float(v) for v in bounds)
+            try:
+                lo, hi = (float(v) for v in bounds)
+            except (TypeError, ValueError):
+                raise ValueError(f"ranges[{name!r}] must be (low, high), got {bounds!r}") from None
             if not (math.isfinite(lo) and math.isfinite(hi) and lo <= hi):
                 raise ValueError(f"ranges[{name!r}] must be (low, high) with low <= high")
             if name == "frequency_error" and lo <= -1.0:
@@ -70,12 +79,38 @@ class DomainRandomization(gym.Env):
         self.ranges = checked
         self.env_kwargs = dict(env_kwargs)
         inner: Any = gym.make(env_id, **self.env_kwargs).unwrapped
+        length = getattr(getattr(inner, "config", None), "cable_length", None)
+        if length is None:
+            raise ValueError(
+                f"env_id {env_id!r} is not a crane env (it has no cable_length to randomize)"
+            )
         self.env = inner
-        self.nominal_cable_length = float(inner.config.cable_length)
+        self.nominal_cable_length = float(length)
+        self._check_ranges()
         self.action_space = self.env.action_space
         self.observation_space = self.env.observation_space
         self.render_mode = self.env.render_mode
         self.plant: dict[str, float] = {}
+
+    def _check_ranges(self) -> None:
+        """Build the plant at both ends of every range: an invalid end is an error now.
+
+        Every randomized parameter's valid set is an interval (length and mass
+        > 0, damping in [0, 1), a hoist's cable-length limits), so a range
+        whose ends give valid plants gives valid plants throughout.
+        """
+        for name, bounds in self.ranges.items():
+            for value in bounds:
+                if name == "frequency_error":
+                    plant = {"cable_length": self.nominal_cable_length / (1.0 + value) ** 2}
+                else:
+                    plant = {name: value}
+                try:
+                    gym.make(self.env_id, **{**self.env_kwargs, **plant}).unwrapped.close()
+                except (TypeError, ValueError) as exc:
+                    raise ValueError(
+                        f"ranges[{name!r}] = {bounds} allows an invalid plant: {exc}"
+                    ) from exc
 
     def _draw(self) -> dict[str, float]:
         plant: dict[str, float] = {}
