@@ -34,7 +34,7 @@ from pathlib import Path
 from typing import Any
 
 HYPERPARAMS = Path(__file__).parent / "hyperparams"
-RUN_KEYS = ("n_timesteps", "n_envs", "env_kwargs", "randomize", "normalize")
+RUN_KEYS = ("n_timesteps", "n_envs", "env_kwargs", "randomize", "normalize", "residual")
 """Config keys that belong to the run, not to the SB3 algorithm."""
 
 
@@ -98,29 +98,89 @@ def load_config(
     return config
 
 
-def make_env(env_id: str, env_kwargs: Mapping[str, Any], randomize: Mapping[str, Any]) -> Any:
-    """One training env: the registered env, or its domain-randomized version."""
+RESIDUAL_KEYS = ("base", "scale", "deadband", "window", "reward")
+"""Keys of a config's ``residual`` block (:mod:`agents.residual`)."""
+
+
+def _env_kwargs(env_kwargs: Mapping[str, Any]) -> dict[str, Any]:
+    return {k: tuple(v) if isinstance(v, list) else v for k, v in env_kwargs.items()}
+
+
+def residual_base(env_id: str, env_kwargs: Mapping[str, Any], residual: Mapping[str, Any]) -> Any:
+    """Build a residual agent's base policy on the nominal env of ``env_kwargs``."""
+    import gymnasium as gym
+
+    import crane_envs  # noqa: F401  (registers the ids)
+    from agents.residual import build_base_policy
+
+    unknown = sorted(set(residual) - set(RESIDUAL_KEYS))
+    if unknown:
+        raise ValueError(f"residual has unknown keys {unknown}; known: {list(RESIDUAL_KEYS)}")
+    if "base" not in residual:
+        raise ValueError("residual needs 'base', the baseline policy to correct (e.g. zvd)")
+    nominal = gym.make(env_id, **_env_kwargs(env_kwargs))
+    try:
+        return build_base_policy(env_id, str(residual["base"]), nominal)
+    finally:
+        nominal.close()
+
+
+def make_env(
+    env_id: str,
+    env_kwargs: Mapping[str, Any],
+    randomize: Mapping[str, Any],
+    residual: Mapping[str, Any] | None = None,
+) -> Any:
+    """One training env: the registered env or its domain-randomized version, and the residual.
+
+    ``residual`` (the config's block: ``base``, ``scale``, ``deadband``,
+    ``reward``) wraps the env in :class:`agents.residual.ResidualShaping`
+    with the base policy designed on the nominal env.
+    """
     import gymnasium as gym
 
     import crane_envs  # noqa: F401  (registers the ids)
     from crane_envs.wrappers import DomainRandomization
 
-    kwargs = {k: tuple(v) if isinstance(v, list) else v for k, v in env_kwargs.items()}
+    kwargs = _env_kwargs(env_kwargs)
     if randomize:
         ranges = {k: tuple(v) for k, v in randomize.items()}
-        return DomainRandomization(env_id, ranges, **kwargs)
-    return gym.make(env_id, **kwargs)
+        env: Any = DomainRandomization(env_id, ranges, **kwargs)
+    else:
+        env = gym.make(env_id, **kwargs)
+    if not residual:
+        return env
+    from agents.residual import ResidualShaping
+
+    base = residual_base(env_id, kwargs, residual)
+    return ResidualShaping(
+        env,
+        base,
+        scale=float(residual.get("scale", 0.25)),
+        deadband=float(residual.get("deadband", 0.01)),
+        window=float(residual.get("window", 0.3)),
+        reward=residual.get("reward"),
+    )
 
 
 def residual_swing_callback(
-    eval_env: Any, eval_freq: int, n_episodes: int, seed: int, normalize: Any = None
+    eval_env: Any,
+    eval_freq: int,
+    n_episodes: int,
+    seed: int,
+    normalize: Any = None,
+    as_policy: Any = None,
 ) -> Any:
-    """Return an SB3 callback logging the mean residual swing (deg) and reward on ``eval_env``."""
+    """Return an SB3 callback logging :func:`evaluate_model`'s figures (``eval/...``).
+
+    ``as_policy(model)``, if given, makes the policy evaluated from the model
+    (a residual agent's :class:`Agent`).
+    """
     _require_train_extra()
     from stable_baselines3.common.callbacks import BaseCallback
 
     class ResidualSwingEval(BaseCallback):
-        """Evaluate every ``eval_freq`` calls; log ``eval/residual_swing_deg``."""
+        """Evaluate every ``eval_freq`` calls; log ``eval/residual_swing_deg`` and the rest."""
 
         def __init__(self) -> None:
             super().__init__()
@@ -128,9 +188,10 @@ def residual_swing_callback(
 
         def _on_step(self) -> bool:
             if self.n_calls % eval_freq == 0:
-                result = evaluate_model(self.model, eval_env, n_episodes, seed, normalize)
-                self.logger.record("eval/residual_swing_deg", result["residual_swing_deg"])
-                self.logger.record("eval/mean_reward", result["mean_reward"])
+                policy = self.model if as_policy is None else as_policy(self.model)
+                result = evaluate_model(policy, eval_env, n_episodes, seed, normalize)
+                for key, value in result.items():
+                    self.logger.record(f"eval/{key}", value)
                 self.history.append({"timesteps": float(self.num_timesteps), **result})
             return True
 
@@ -140,13 +201,16 @@ def residual_swing_callback(
 def evaluate_model(
     model: Any, env: Any, n_episodes: int, seed: int, normalize: Any = None
 ) -> dict[str, float]:
-    """Run ``n_episodes`` deterministic episodes; mean residual swing (deg), reward, move time.
+    """Run ``n_episodes`` deterministic episodes; return the means of their figures.
 
+    For a crane env: ``residual_swing_deg``, ``move_time`` (s) and
+    ``mean_reward``; for ``ShaperDesign-v0`` (no episode metrics):
+    ``worst_vibration`` (fraction), ``duration`` (s) and ``mean_reward``.
     ``normalize`` maps a raw observation to the model's input (a
     ``VecNormalize.normalize_obs``), if the model was trained on normalized
     observations.
     """
-    swings, rewards, moves = [], [], []
+    figures: dict[str, list[float]] = {}
     for episode in range(n_episodes):
         obs, _ = env.reset(seed=seed + episode)
         total = 0.0
@@ -158,16 +222,20 @@ def evaluate_model(
             total += float(reward)
             if terminated or truncated:
                 break
-        metrics = info["episode_metrics"]
-        swings.append(math.degrees(metrics["residual_swing"]))
-        moves.append(metrics["move_time"])
-        rewards.append(total)
-    n = float(len(swings))
-    return {
-        "residual_swing_deg": sum(swings) / n,
-        "mean_reward": sum(rewards) / n,
-        "move_time": sum(moves) / n,
-    }
+        metrics = info.get("episode_metrics")
+        if metrics is not None:
+            episode_figures = {
+                "residual_swing_deg": math.degrees(metrics["residual_swing"]),
+                "move_time": float(metrics["move_time"]),
+            }
+        else:
+            episode_figures = {
+                k: float(info[k]) for k in ("worst_vibration", "duration") if k in info
+            }
+        episode_figures["mean_reward"] = total
+        for k, v in episode_figures.items():
+            figures.setdefault(k, []).append(v)
+    return {k: sum(v) / len(v) for k, v in figures.items()}
 
 
 VECNORMALIZE = "vecnormalize.pkl"
@@ -194,12 +262,22 @@ def _frozen_normalizer(vec_env: Any) -> Any:
     return normalize
 
 
-def load_agent(run_dir: str | Path) -> Any:
-    """Load a trained agent as a policy with SB3's ``predict`` on raw observations.
+def load_agent(run_dir: str | Path, env: Any = None) -> Any:
+    """Load a trained agent as a policy with SB3's ``predict`` on the env's raw observations.
 
     Reads ``model.zip`` and, if present, ``vecnormalize.pkl`` (observations
-    are then normalized with the saved statistics). SB3 archives can carry
-    pickled objects: load only runs you trust.
+    are then normalized with the saved statistics). A residual agent
+    (config key ``residual``) gets its base policy designed on ``env`` (the
+    nominal env; default: built from the run's ``env_id`` and
+    ``env_kwargs``). SB3 archives can carry pickled objects: load only runs
+    you trust.
+
+    Parameters
+    ----------
+    run_dir : path
+        A run folder of :func:`train` (or a shipped agent in ``agents/models``).
+    env : gymnasium.Env, optional
+        The nominal env a residual agent's base policy is designed on.
     """
     import pickle
 
@@ -210,29 +288,92 @@ def load_agent(run_dir: str | Path) -> Any:
     cls = _algorithms()[config["algo"]]
     model = cls.load(str(run / "model.zip"), device="cpu")
     stats_path = run / VECNORMALIZE
-    if not stats_path.is_file():
-        return model
-    with stats_path.open("rb") as f:
-        stats = pickle.load(f)  # trusted file, written by train()
+    stats = None
+    if stats_path.is_file():
+        with stats_path.open("rb") as f:
+            stats = pickle.load(f)  # trusted file, written by train()
+    residual = config.get("residual")
+    command = None
+    if residual:
+        import gymnasium as gym
 
-    class NormalizedAgent:
-        """The model behind the observation normalization it was trained with."""
+        import crane_envs  # noqa: F401  (registers the ids)
+        from agents.residual import ResidualCommand, build_base_policy
 
-        def __init__(self) -> None:
-            self.model = model
-            self.config = config
+        nominal = env
+        if nominal is None:
+            nominal = gym.make(config["env_id"], **_env_kwargs(config.get("env_kwargs") or {}))
+        base = build_base_policy(config["env_id"], str(residual["base"]), nominal)
+        command = ResidualCommand.for_env(
+            base,
+            nominal,
+            float(residual.get("scale", 0.25)),
+            float(residual.get("deadband", 0.01)),
+            float(residual.get("window", 0.3)),
+        )
+        if env is None:
+            nominal.close()
+    return Agent(model, config, stats, command)
 
-        def predict(
-            self, observation: Any, state: Any = None, episode_start: Any = None,
-            deterministic: bool = True,
-        ) -> Any:  # fmt: skip
-            obs = stats.normalize_obs(observation)
-            return model.predict(obs, state, episode_start, deterministic)
 
-        def reset(self) -> None:
-            """No state between episodes."""
+class Agent:
+    """A trained agent as a policy: observation normalization and the residual command.
 
-    return NormalizedAgent()
+    Parameters
+    ----------
+    model : stable_baselines3 model
+        The trained model.
+    config : dict
+        The run's resolved config.
+    stats : VecNormalize or None
+        Observation statistics the model was trained with.
+    command : ResidualCommand or None
+        For a residual agent, its base policy and combination rule.
+    """
+
+    def __init__(self, model: Any, config: dict[str, Any], stats: Any, command: Any) -> None:
+        self.model = model
+        self.config = config
+        self._stats = stats
+        self.command = command
+        self._time_index = None if command is None else command._time_index
+
+    def predict(
+        self,
+        observation: Any,
+        state: Any = None,
+        episode_start: Any = None,
+        deterministic: bool = True,
+    ) -> tuple[Any, Any]:
+        """Return the action for one raw observation (SB3's ``predict`` signature)."""
+        obs = observation
+        if self.command is None:
+            if self._stats is not None:
+                obs = self._stats.normalize_obs(obs)
+            return self.model.predict(obs, state, episode_start, deterministic)
+        import numpy as np
+
+        obs = np.asarray(obs)
+        if obs.ndim != 1:
+            raise ValueError("a residual agent acts on one env: observation must be 1-D")
+        start = (
+            bool(np.asarray(episode_start).reshape(-1)[0])
+            if episode_start is not None
+            else obs[self._time_index] == 0.0
+        )
+        if start:
+            self.command.reset()
+        base = self.command.base_action(obs, bool(start))
+        aug = self.command.observation(obs, base)
+        if self._stats is not None:
+            aug = self._stats.normalize_obs(aug)
+        action, _ = self.model.predict(aug, None, None, deterministic)
+        return self.command.combine(base, action), None
+
+    def reset(self) -> None:
+        """Start an episode (the residual base policy forgets its history)."""
+        if self.command is not None:
+            self.command.reset()
 
 
 @dataclass(frozen=True)
@@ -319,13 +460,16 @@ def train(
     run_dir.mkdir(parents=True, exist_ok=True)
     torch.set_num_threads(int(threads))
 
+    residual = config.get("residual") or None
     vec_env = make_vec_env(
-        lambda: make_env(env_id, merged_env_kwargs, randomize),
+        lambda: make_env(env_id, merged_env_kwargs, randomize, residual),
         n_envs=n_envs,
         seed=seed,
         wrapper_class=Monitor,
     )
-    eval_env = make_env(env_id, merged_env_kwargs, {})
+    # evaluated on full episodes of the band it trains on (fixed seeds draw the same
+    # plants each time); a residual agent through its Agent, as it is loaded
+    eval_env = make_env(env_id, merged_env_kwargs, randomize)
     normalize = bool(config.get("normalize", False))
     if normalize:
         from stable_baselines3.common.vec_env import VecNormalize
@@ -343,9 +487,31 @@ def train(
     else:
         model = cls(policy, vec_env, seed=seed, tensorboard_log=str(run_dir / "tb"), **algo_kwargs)
     obs_transform = _frozen_normalizer(vec_env) if normalize else None
+    as_policy = None
+    if residual:
+        from agents.residual import ResidualCommand
+
+        command = ResidualCommand.for_env(
+            residual_base(env_id, merged_env_kwargs, residual),
+            eval_env,
+            float(residual.get("scale", 0.25)),
+            float(residual.get("deadband", 0.01)),
+            float(residual.get("window", 0.3)),
+        )
+        live_stats = vec_env if normalize else None
+        obs_transform = None
+
+        def as_policy(m: Any) -> Agent:
+            return Agent(m, config, live_stats, command)
+
     per_call = max(n_envs, 1)
     evaluation_cb = residual_swing_callback(
-        eval_env, max(eval_freq // per_call, 1), eval_episodes, seed + 10_000, obs_transform
+        eval_env,
+        max(eval_freq // per_call, 1),
+        eval_episodes,
+        seed + 10_000,
+        obs_transform,
+        as_policy,
     )
     checkpoints = CheckpointCallback(
         save_freq=max(checkpoint_freq // per_call, 1),
@@ -368,7 +534,8 @@ def train(
     model.save(str(model_path))
     if normalize:
         vec_env.save(str(run_dir / VECNORMALIZE))
-    evaluation = evaluate_model(model, eval_env, eval_episodes, seed + 10_000, obs_transform)
+    final_policy = model if as_policy is None else as_policy(model)
+    evaluation = evaluate_model(final_policy, eval_env, eval_episodes, seed + 10_000, obs_transform)
     evaluation["timesteps"] = float(model.num_timesteps)
     evaluation["train_seconds"] = seconds
     import yaml
@@ -448,9 +615,14 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     e = result.evaluation
+    if "residual_swing_deg" in e:
+        figures = (
+            f"residual swing {e['residual_swing_deg']:.3f} deg, move time {e['move_time']:.2f} s"
+        )
+    else:
+        figures = f"worst vibration {e['worst_vibration']:.4f}, duration {e['duration']:.3f} s"
     print(
-        f"trained {result.timesteps} steps in {result.seconds:.1f} s; residual swing "
-        f"{e['residual_swing_deg']:.3f} deg, move time {e['move_time']:.2f} s, reward "
+        f"trained {result.timesteps} steps in {result.seconds:.1f} s; {figures}, reward "
         f"{e['mean_reward']:.1f}; saved {result.model_path}"
     )
     return 0

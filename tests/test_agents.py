@@ -121,7 +121,7 @@ def test_normalized_observations_are_saved_and_applied_when_loading(tmp_path):
 
     from agents import train as T
 
-    hyper = {**SMALL, "normalize": True}
+    hyper = {**SMALL, "normalize": True, "residual": None}  # the plain (non-residual) agent
     quiet = {"eval_freq": 10**6, "eval_episodes": 1, "progress": False}
     result = T.train("ppo", PLANAR, 0, timesteps=1024, hyperparams=hyper, out=tmp_path / "n",
                      checkpoint_freq=512, **quiet)  # fmt: skip
@@ -145,3 +145,82 @@ def test_normalized_observations_are_saved_and_applied_when_loading(tmp_path):
         resume=run / "checkpoints" / "model_512_steps.zip", **quiet,
     )  # fmt: skip
     assert resumed.timesteps == 2048
+
+
+def test_learned_agents_join_the_comparison_labelled_by_loop(tmp_path, capsys):
+    pytest.importorskip("stable_baselines3")
+    from agents import train as T
+    from baselines import cli
+
+    quiet = {"eval_freq": 10**6, "eval_episodes": 1, "progress": False}
+    residual = T.train("ppo", PLANAR, 0, timesteps=512, hyperparams=SMALL, out=tmp_path / "res",
+                       **quiet)  # fmt: skip
+    assert residual.config["residual"]["base"] == "zvd"
+    design = T.train("ppo", "crane_envs/ShaperDesign-v0", 0, timesteps=512,
+                     hyperparams={"n_steps": 64, "batch_size": 64, "n_epochs": 1},
+                     out=tmp_path / "design", **quiet)  # fmt: skip
+    code = cli.compare_main(
+        ["--env", "planar", "--seeds", "1", "--scenarios", "nominal", "--drive", "realistic",
+         "--policies", "zvd", "--agents", str(residual.run_dir), "--agents",
+         str(design.run_dir), "--no-plots", "--no-progress", "--out", str(tmp_path / "cmp")]
+    )  # fmt: skip
+    assert code == 0
+    summary = (tmp_path / "cmp" / "summary.md").read_text()
+    assert "`res`: [closed loop, learned] PPO agent driving trolley" in summary
+    assert "`design`: [open loop, learned]" in summary
+    rows = [r for r in (tmp_path / "cmp" / "results.csv").read_text().splitlines()[1:]]
+    assert len(rows) == 3 and all("realistic" in r for r in rows)
+
+
+def test_a_shaper_design_agent_is_a_shaper_generator(tmp_path):
+    pytest.importorskip("stable_baselines3")
+    from agents import train as T
+    from agents.shaper_design import analysis_markdown, analysis_rows, design_shaper
+    from baselines.shapers import residual_vibration
+
+    quiet = {"eval_freq": 10**6, "eval_episodes": 2, "progress": False}
+    run = T.train("ppo", "crane_envs/ShaperDesign-v0", 0, timesteps=256,
+                  hyperparams={"n_steps": 32, "batch_size": 64, "n_epochs": 1},
+                  out=tmp_path / "d", **quiet)  # fmt: skip
+    agent = T.load_agent(run.run_dir)
+    shaper = design_shaper(agent, 3.1321)
+    assert sum(shaper.amplitudes) == pytest.approx(1.0)
+    assert shaper.times[0] == 0.0 and shaper.duration <= 5.0
+    # the env scored exactly this shaper: its worst vibration over the band
+    env = gym.make("crane_envs/ShaperDesign-v0", **run.config["env_kwargs"]).unwrapped
+    obs, _ = env.reset(options={"frequency": 3.1321})
+    _, _, _, _, info = env.step(agent.predict(obs)[0])
+    band = np.linspace(0.8 * 3.1321, 1.2 * 3.1321, 41)
+    assert info["worst_vibration"] == pytest.approx(
+        float(np.max(residual_vibration(shaper, band))), rel=1e-9
+    )
+    rows = analysis_rows(shaper, 3.1321)
+    assert [r["shaper"].split()[0] for r in rows] == ["learned", "zvd", "ei", "si"]
+    zvd = rows[1]
+    assert zvd["insensitivity"] == pytest.approx(0.2871, abs=1e-3)
+    assert zvd["duration_periods"] == pytest.approx(1.0)
+    assert "| zvd | 3 |" in analysis_markdown(rows, 3.1321)
+
+
+def test_retraining_with_the_same_command_and_seed_is_exact(tmp_path):
+    # what makes a shipped agent reproducible from its command.txt: same seed,
+    # same config -> the same network, bit for bit (CPU, one torch thread)
+    pytest.importorskip("stable_baselines3")
+    from agents import train as T
+
+    quiet = {"eval_freq": 10**6, "eval_episodes": 1, "progress": False}
+    runs = [
+        T.train("ppo", PLANAR, 3, timesteps=512, hyperparams=SMALL, out=tmp_path / name, **quiet)
+        for name in ("a", "b")
+    ]
+    params = [T.load_agent(r.run_dir).model.policy.state_dict() for r in runs]
+    assert params[0].keys() == params[1].keys()
+    for key in params[0]:
+        assert params[0][key].equal(params[1][key]), key
+    assert runs[0].evaluation == {
+        **runs[1].evaluation,
+        "train_seconds": runs[0].evaluation["train_seconds"],
+    }
+    other = T.train("ppo", PLANAR, 4, timesteps=512, hyperparams=SMALL, out=tmp_path / "c", **quiet)
+    changed = T.load_agent(other.run_dir).model.policy.state_dict()
+    assert any(not changed[k].equal(params[0][k]) for k in changed)

@@ -23,7 +23,24 @@ default:
 crane_envs/PlanarCrane-v0:
   env_kwargs: {}
   randomize: {frequency_error: [-0.2, 0.2]}
+  residual: {base: zvd, scale: 0.3, deadband: 0.01, window: 0.4}
+  policy_kwargs: {net_arch: [64, 64], log_std_init: -1.0}
 
 crane_envs/TowerCrane-v0:
   env_kwargs: {actuated: [slew]}
   randomize: {frequency_error: [-0.2, 0.2]}
+  residual: {base: mi_zv, scale: 0.2, deadband: 0.01, window: 4.0}
+  policy_kwargs: {net_arch: [64, 64], log_std_init: -1.0}
+
+crane_envs/ShaperDesign-v0:
+  n_timesteps: 1000000
+  n_envs: 8
+  n_steps: 256
+  batch_size: 256
+  gamma: 0.0
+  gae_lambda: 0.0
+  ent_coef: 0.0
+  env_kwargs:
+    n_impulses: 5
+    band: 0.2
+    frequencies: [2.0, 2.5, 3.5, 4.0, 5.0, 6.0, 7.0, 8.0]
