@@ -16,6 +16,9 @@ writes into the output folder:
     the unshaped residual (ideal drive) on top. Needs matplotlib (the
     ``plot`` extra); without it the plots are skipped with a message.
 
+``--backend ray`` runs the episodes as Ray tasks (a local Ray, or the
+cluster of ``--address``; the ``ray`` extra) and writes the same tables.
+
 Unknown envs, policies or scenario sets end the command with a message
 naming the allowed values and exit status 2.
 """
@@ -139,6 +142,21 @@ def _add_compare_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument("--no-plots", action="store_true", help="do not write the PNG plots")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
+    parser.add_argument(
+        "--backend",
+        choices=ev.BACKENDS,
+        default="local",
+        help="where the episodes run: local (this process, default) or ray (Ray tasks on a "
+        'local Ray, or on the cluster of --address; needs pip install "crane-shaping[ray]"); '
+        "both give the same tables",
+    )
+    parser.add_argument(
+        "--address",
+        default=None,
+        metavar="ADDR",
+        help="with --backend ray: address of an existing Ray cluster (e.g. auto, "
+        "ray://HOST:10001); default: start a local Ray",
+    )
 
 
 def _compare_parser(prog: str) -> argparse.ArgumentParser:
@@ -367,6 +385,8 @@ def write_plots(
 # ------------------------------------------------------------------ commands
 def _run_compare(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     t0 = time.perf_counter()
+    if args.address is not None and args.backend != "ray":
+        parser.error("--address needs --backend ray")
     envs, policies, sets, drives = _resolve(args, parser)
     specs, scenarios = ev.default_suite(
         envs,
@@ -376,7 +396,17 @@ def _run_compare(args: argparse.Namespace, parser: argparse.ArgumentParser) -> i
         drives=drives,
         ei_vtol=args.ei_vtol,
     )
-    result = ev.evaluate(specs, scenarios, progress=not args.no_progress)
+    if args.backend == "ray":
+        from baselines.distributed import ray_session, require_ray
+
+        try:
+            require_ray("--backend ray")
+        except ImportError as exc:
+            parser.error(str(exc))
+        with ray_session(args.address):
+            result = ev.evaluate(specs, scenarios, progress=not args.no_progress, backend="ray")
+    else:
+        result = ev.evaluate(specs, scenarios, progress=not args.no_progress)
     out: Path = args.out
     out.mkdir(parents=True, exist_ok=True)
     written = [

@@ -61,6 +61,7 @@ from baselines.policies import (
 from baselines.shapers import SHAPERS
 
 __all__ = [
+    "BACKENDS",
     "DEFAULT_EI_VTOL",
     "DEFAULT_POLICIES",
     "DRIVES",
@@ -905,12 +906,12 @@ class _Progress:
             else:
                 self._bar = tqdm(total=total, desc=desc, unit="episode", file=sys.stderr)
 
-    def update(self) -> None:
-        self.count += 1
+    def update(self, n: int = 1) -> None:
+        self.count += n
         if not self.enabled:
             return
         if self._bar is not None:
-            self._bar.update(1)
+            self._bar.update(n)
             return
         percent = 100 * self.count // max(self.total, 1)
         if percent != self._last:
@@ -1037,46 +1038,13 @@ class EvaluationResult:
         return np.array([math.nan if v is None else float(v) for v in self.column(name)])
 
 
-def evaluate(
-    policies: Sequence[PolicySpec],
-    scenarios: Sequence[Scenario],
-    *,
-    progress: bool = True,
-) -> EvaluationResult:
-    """Run every policy on every scenario of its env; return the tidy table.
-
-    Each policy is built once per (env id, nominal configuration) on the
-    nominal env and evaluated unchanged on each scenario's plant env. The
-    same call gives identical rows (the envs and the policies are
-    deterministic, and each episode's move depends on its seed alone).
-
-    Parameters
-    ----------
-    policies : sequence of PolicySpec
-        Names must be unique per env.
-    scenarios : sequence of Scenario
-        Episodes to run.
-    progress : bool
-        Show a progress bar on stderr (tqdm if importable, else a counter).
-
-    Returns
-    -------
-    EvaluationResult
-        Rows in the order policies x scenarios (scenarios of other envs skipped).
-    """
-    envs_ids = list(dict.fromkeys(sc.env_id for sc in scenarios))
-    descriptions: dict[str, dict[str, str]] = {}
-    for env_id in envs_ids:
-        names = [p.name for p in policies if p.applies_to(env_id)]
-        dup = sorted({n for n in names if names.count(n) > 1})
-        if dup:
-            raise ValueError(f"policy names must be unique per env; {env_id} has {dup} twice")
-        descriptions[env_id] = {p.name: p.description for p in policies if p.applies_to(env_id)}
-    jobs = list(_jobs(policies, scenarios))
+def _run_jobs(
+    jobs: Sequence[tuple[PolicySpec, Scenario]], bar: _Progress | None = None
+) -> list[dict[str, Any]]:
+    """Rows of the jobs, in order: each policy built once per nominal env, envs reused."""
     built: dict[tuple[Any, ...], tuple[Any, float]] = {}
     envs: dict[tuple[Any, ...], Any] = {}
     rows: list[dict[str, Any]] = []
-    bar = _Progress(len(jobs), progress)
     try:
         for spec, sc in jobs:
             spec_kwargs = dict(spec.env_kwargs)
@@ -1117,11 +1085,73 @@ def evaluate(
             }
             row.update(result.metrics)
             rows.append(row)
-            bar.update()
+            if bar is not None:
+                bar.update()
     finally:
-        bar.close()
         for env in envs.values():
             env.close()
+    return rows
+
+
+BACKENDS = ("local", "ray")
+"""Backends of :func:`evaluate`: this process, or Ray tasks (the ``ray`` extra)."""
+
+
+def evaluate(
+    policies: Sequence[PolicySpec],
+    scenarios: Sequence[Scenario],
+    *,
+    progress: bool = True,
+    backend: str = "local",
+) -> EvaluationResult:
+    """Run every policy on every scenario of its env; return the tidy table.
+
+    Each policy is built once per (env id, nominal configuration) on the
+    nominal env and evaluated unchanged on each scenario's plant env. The
+    same call gives identical rows (the envs and the policies are
+    deterministic, and each episode's move depends on its seed alone).
+
+    Parameters
+    ----------
+    policies : sequence of PolicySpec
+        Names must be unique per env.
+    scenarios : sequence of Scenario
+        Episodes to run.
+    progress : bool
+        Show a progress bar on stderr (tqdm if importable, else a counter).
+    backend : {"local", "ray"}
+        ``"local"`` runs the episodes one after the other in this process;
+        ``"ray"`` runs them as Ray tasks (:func:`baselines.distributed.ray_rows`:
+        the running Ray session, else a local Ray started for the call; the
+        ``ray`` extra), with the same table, rows in the same order. The
+        specs' ``build`` callables must pickle for ``"ray"``.
+
+    Returns
+    -------
+    EvaluationResult
+        Rows in the order policies x scenarios (scenarios of other envs skipped).
+    """
+    if backend not in BACKENDS:
+        raise ValueError(f"unknown backend {backend!r}; allowed: {list(BACKENDS)}")
+    envs_ids = list(dict.fromkeys(sc.env_id for sc in scenarios))
+    descriptions: dict[str, dict[str, str]] = {}
+    for env_id in envs_ids:
+        names = [p.name for p in policies if p.applies_to(env_id)]
+        dup = sorted({n for n in names if names.count(n) > 1})
+        if dup:
+            raise ValueError(f"policy names must be unique per env; {env_id} has {dup} twice")
+        descriptions[env_id] = {p.name: p.description for p in policies if p.applies_to(env_id)}
+    jobs = list(_jobs(policies, scenarios))
+    bar = _Progress(len(jobs), progress)
+    try:
+        if backend == "ray":
+            from baselines.distributed import ray_rows
+
+            rows = ray_rows(jobs, on_done=bar.update)
+        else:
+            rows = _run_jobs(jobs, bar)
+    finally:
+        bar.close()
     return EvaluationResult(rows, descriptions=descriptions)
 
 
