@@ -263,6 +263,7 @@ def train(
     checkpoint_freq: int = 10_000,
     progress: bool = True,
     command: str | None = None,
+    callbacks: Sequence[Any] = (),
 ) -> TrainResult:
     """Train ``algo`` on ``env_id``; save the model, config, command and evaluation.
 
@@ -294,6 +295,9 @@ def train(
         Show SB3's progress bar.
     command : str, optional
         The command line recorded in ``command.txt``.
+    callbacks : sequence of SB3 callbacks, optional
+        Extra callbacks run after the checkpoint and evaluation callbacks
+        (e.g. the Ray Tune reporter of :mod:`agents.sweep`).
     """
     algorithms = _algorithms()
     if algo not in algorithms:
@@ -358,7 +362,7 @@ def train(
     if remaining > 0:
         model.learn(
             total_timesteps=remaining,
-            callback=CallbackList([checkpoints, evaluation_cb]),
+            callback=CallbackList([checkpoints, evaluation_cb, *callbacks]),
             reset_num_timesteps=resume is None,
             progress_bar=progress,
             tb_log_name=algo,
