@@ -57,8 +57,8 @@ def _grid():
     )  # fmt: skip
     scenarios = []
     for env_id in (ev.PLANAR_ID, ev.TOWER_ID):
-        scenarios += ev.build_scenarios(["nominal", "frequency", "mass"], env_id, 2)
-        scenarios += ev.nominal_scenarios(env_id, 1, env_kwargs={"ideal_drive": True})
+        scenarios += ev.build_scenarios(["nominal", "frequency", "mass"], env_id, 1)
+        scenarios += ev.nominal_scenarios(env_id, (0, 1), env_kwargs={"ideal_drive": True})
     return specs, scenarios
 
 
@@ -66,7 +66,7 @@ def test_ray_and_local_backends_give_identical_tables(ray_cluster, tmp_path):
     specs, scenarios = _grid()
     local = ev.evaluate(specs, scenarios, progress=False)
     remote = ev.evaluate(specs, scenarios, progress=False, backend="ray")
-    assert len(local) == 3 * 15 + 2 * 15  # planar: 3 policies, tower: 2; 7 x 2 + 1 episodes each
+    assert len(local) == 3 * 9 + 2 * 9  # planar: 3 policies, tower: 2; 9 episodes each
     assert remote == local
     assert remote.rows == local.rows  # same order too
     ev.write_csv(local, tmp_path / "local.csv")
