@@ -103,6 +103,7 @@ __all__ = [
     "robust_evaluation",
     "sweep",
     "train_command",
+    "write_tables",
 ]
 
 SAMPLERS: dict[str, int | None] = {
@@ -871,6 +872,10 @@ def _cell(value: Any) -> str:
     return str(value)
 
 
+def _count(n: int, noun: str) -> str:
+    return f"{n} {noun}" if n == 1 else f"{n} {noun}s"
+
+
 def write_tables(rows: Sequence[Mapping[str, Any]], out: Path, spec: SweepSpec) -> list[Path]:
     """Write ``results.csv`` (full precision) and ``results.md`` (the ranking) into ``out``."""
     columns = _columns(rows)
@@ -890,12 +895,12 @@ def write_tables(rows: Sequence[Mapping[str, Any]], out: Path, spec: SweepSpec) 
     lines = [
         f"# Sweep {spec.name}",
         "",
-        f"{len(rows)} trials ({sum(r['status'] == 'finished' for r in rows)} finished), "
-        f"{spec.timesteps} env steps each, ranked by the robust residual swing: the mean "
-        f"residual swing (deg) over the nominal plant and the natural-frequency errors "
-        f"{errors} (by cable length), {spec.evaluation_seeds} moves each. Worst: the largest "
-        "mean of one plant. start_timesteps: where the trial's last attempt started (a "
-        "retry continues from its last checkpoint).",
+        f"{_count(len(rows), 'trial')} ({sum(r['status'] == 'finished' for r in rows)} "
+        f"finished), {spec.timesteps} env steps each, ranked by the robust residual swing: the "
+        f"mean residual swing (deg) over the nominal plant and the natural-frequency errors "
+        f"{errors} (by cable length), {_count(spec.evaluation_seeds, 'move')} each. Worst: the "
+        "largest mean of one plant. start_timesteps: where the trial's last attempt started "
+        "(a retry continues from its last checkpoint).",
         "",
         "| " + " | ".join(columns) + " |",
         "|" + "---|" * len(columns),
@@ -922,6 +927,28 @@ def _export_best(rows: Sequence[Mapping[str, Any]], out: Path) -> Path | None:
     return target
 
 
+_SIGNALS = ("SIGINT", "SIGUSR1")
+
+
+def _signal_handlers() -> dict[int, Any]:
+    """Return the handlers Tune replaces during a run (Ctrl+C stops a sweep gracefully)."""
+    import signal
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        return {}
+    numbers = [getattr(signal, name) for name in _SIGNALS if hasattr(signal, name)]
+    return {n: signal.getsignal(n) for n in numbers}
+
+
+def _restore_signal_handlers(handlers: Mapping[int, Any]) -> None:
+    import signal
+
+    for number, handler in handlers.items():
+        if handler is not None:
+            signal.signal(number, handler)
+
+
 def sweep(
     spec: SweepSpec | str | Path,
     *,
@@ -944,7 +971,8 @@ def sweep(
     resume : bool
         Continue the interrupted sweep of ``out`` (Tune's
         :meth:`~ray.tune.Tuner.restore`): finished trials are kept, unfinished
-        and failed ones continue from their last checkpoints.
+        and failed ones continue from their last checkpoints. The sweep file
+        must be the one the sweep started with (``<out>/sweep.yml``).
     address : str, optional
         An existing Ray cluster (default: a local Ray, shut down at the end;
         a Ray session already running in this process is used as it is).
@@ -995,6 +1023,15 @@ def sweep(
         raise ValueError(
             f"{experiment} holds a sweep already: pass --resume to continue it, or another --out"
         )
+    recorded = out_dir / "sweep.yml"
+    if resume and recorded.is_file() and spec.source:
+        import yaml
+
+        if yaml.safe_load(recorded.read_text(encoding="utf-8")) != spec.source:
+            raise ValueError(
+                f"the sweep file differs from the one this sweep started with ({recorded}); "
+                "--resume continues the sweep as it was started"
+            )
     out_dir.mkdir(parents=True, exist_ok=True)
     if source_file is not None:
         shutil.copyfile(source_file, out_dir / "sweep.yml")
@@ -1029,7 +1066,11 @@ def sweep(
                     callbacks=list(callbacks) or None,
                 ),
             )
-        grid = tuner.fit()
+        handlers = _signal_handlers()
+        try:
+            grid = tuner.fit()
+        finally:
+            _restore_signal_handlers(handlers)
         rows = _rows(grid, spec)
         write_tables(rows, out_dir, spec)
         best = _export_best(rows, out_dir)
@@ -1083,7 +1124,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             storage=args.storage,
             verbose=0 if args.quiet else 1,
         )
-    except (ValueError, ImportError) as exc:
+    except (ValueError, ImportError, ConnectionError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     print((result.out / "results.md").read_text(encoding="utf-8"))

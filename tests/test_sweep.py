@@ -85,8 +85,10 @@ def test_the_example_sweep_file_is_package_data_and_loads():
         "hyperparams.ppo.learning_rate",
         "hyperparams.ppo.gamma",
     ]
-    import tomllib
 
+
+def test_the_ray_extra_and_the_sweep_files_are_declared():
+    tomllib = pytest.importorskip("tomllib")  # Python 3.11+
     pyproject = tomllib.loads((Path(S.__file__).parents[1] / "pyproject.toml").read_text())
     assert "sweeps/*.yml" in pyproject["tool"]["setuptools"]["package-data"]["agents"]
     assert any("ray[tune]" in r for r in pyproject["project"]["optional-dependencies"]["ray"])
@@ -303,9 +305,13 @@ def test_an_interrupted_sweep_resumes_without_retraining_finished_trials(
     assert len(done) == 1 and len(first.rows) == 2
     trial_dir = Path(first.experiment_path) / done[0]["trial_id"]
     before = _states(trial_dir)
-    # a new sweep may not overwrite it
+    # a new sweep may not overwrite it, nor may another sweep file resume it
     assert S.main([str(path), "--out", str(out), "--quiet"]) == 2
     assert "--resume" in capsys.readouterr().err
+    (tmp_path / "changed").mkdir()
+    changed = _write(tmp_path / "changed", {**yaml.safe_load(path.read_text()), "seeds": [0, 1, 2]})
+    assert S.main([str(changed), "--out", str(out), "--resume", "--quiet"]) == 2
+    assert "differs from the one this sweep started with" in capsys.readouterr().err
     assert S.main([str(path), "--out", str(out), "--resume", "--quiet"]) == 0
     with (out / "results.csv").open() as f:
         import csv
