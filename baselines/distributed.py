@@ -65,7 +65,8 @@ def ray_session(address: str | None = None, num_cpus: int | None = None) -> Iter
     address : str, optional
         Address of an existing cluster (``"auto"``, ``"ray://host:10001"``,
         ``"host:6379"``); its nodes must have the packages installed
-        (``pip install "crane-shaping[ray,train]"``). Default: a new local Ray.
+        (``pip install "crane-shaping[ray,train]"``). Default: a new local Ray,
+        even if a cluster started by ``ray start`` runs on this machine.
     num_cpus : int, optional
         CPUs of the local Ray (default: all of the machine's); ignored with
         ``address``.
@@ -82,7 +83,9 @@ def ray_session(address: str | None = None, num_cpus: int | None = None) -> Iter
     if address is not None:
         ray.init(address=address)
     else:
+        # "local": a new Ray for this process, even where ``ray start`` runs one already
         ray.init(
+            address="local",
             num_cpus=num_cpus,
             include_dashboard=False,
             runtime_env=_local_runtime_env(),

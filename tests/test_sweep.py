@@ -159,7 +159,7 @@ def test_ray_session_connects_to_an_existing_cluster_and_leaves_it_running(monke
     with distributed.ray_session(num_cpus=2):
         pass
     (_, kwargs), _ = calls
-    assert kwargs["num_cpus"] == 2
+    assert kwargs["num_cpus"] == 2 and kwargs["address"] == "local"  # a new Ray, always
     # local workers import the packages the driver imported
     assert str(distributed.package_root()) in kwargs["runtime_env"]["env_vars"]["PYTHONPATH"]
     fake.initialized = True  # a session this process runs already: used, not shut down
