@@ -1283,6 +1283,17 @@ def um_zvd(omega: float, zeta: float = 0.0) -> Shaper:
 
 # --------------------------------------------------------------------------- SI shaper
 
+#: Time step of the linear program's impulse grid, in rad at the band's highest ratio.
+_SI_LP_STEP = 0.1
+#: Sides of the polygon inscribed in the circle |G| = V_tol in the linear program.
+_SI_LP_SIDES = 12
+#: Relative width to which the linear program's shortest duration is bisected.
+_SI_LP_RTOL = 1e-2
+#: Largest move of an impulse time (rad at ratio 1) in one SLSQP run of the polish.
+_SI_STEP_BOX = 0.5
+#: Relative margins under V_tol that the polish aims at, tightened in turn until a run is feasible.
+_SI_MARGINS = (1e-7, 1e-6, 1e-5, 1e-4, 1e-3)
+
 
 def _si_terms(
     y: FloatArray, n: int, r: FloatArray, mu: complex
@@ -1301,69 +1312,112 @@ def _si_terms(
     return g, grad
 
 
-def _si_solve(
-    n: int, zeta: float, vtol: float, band: tuple[float, float], y0: FloatArray
-) -> FloatArray | None:
-    """Minimum-duration n-impulse positive shaper with V <= vtol over the band, or None."""
-    mu = _mu(zeta)
+def _si_lp(
+    duration: float, band: tuple[float, float], mu: complex
+) -> tuple[float, FloatArray, FloatArray]:
+    r"""Smallest polygon radius of :math:`G` over the band for impulses on a grid in [0, duration].
+
+    The linear program in the grid amplitudes :math:`A_j \ge 0`, :math:`\sum A_j = 1`,
+
+    .. math::
+
+        \min s \quad\text{s.t.}\quad
+        \operatorname{Re}\left(e^{-i\theta_k} G(r_m)\right) \le s
+        \quad\forall k, m,
+
+    with :math:`\theta_k` the directions of a regular polygon and :math:`r_m`
+    an even grid over the band. Returns ``(s, times, amplitudes)``.
+    """
     lo, hi = band
-    grid = np.linspace(lo, hi, 48)
-    fine = np.linspace(lo, hi, 4001)
-    tau_max = 2.0 * math.pi * n
-    bounds = [(0.0, 1.0)] * n + [(0.0, tau_max)] * (n - 1)
-    order = np.zeros((n - 2, 2 * n - 1))
-    for i in range(n - 2):
-        order[i, n + i] = -1.0
-        order[i, n + i + 1] = 1.0
-    y = np.clip(y0, [b[0] for b in bounds], [b[1] for b in bounds])
-    for _ in range(6):
-        pts = grid
+    n_times = max(4, math.ceil(duration * hi / _SI_LP_STEP) + 1)
+    n_ratios = max(32, math.ceil(8.0 * (hi - lo) * duration / (2.0 * math.pi)))
+    t = np.linspace(0.0, duration, n_times)
+    r = np.linspace(lo, hi, n_ratios)
+    e = np.exp(np.multiply.outer(r, t - duration) * mu)
+    theta = 2.0 * math.pi * np.arange(_SI_LP_SIDES) / _SI_LP_SIDES
+    rows = (np.exp(-1j * theta)[:, None, None] * e[None]).real.reshape(-1, n_times)
+    a_ub = np.hstack((rows, -np.ones((rows.shape[0], 1))))
+    a_eq = np.concatenate((np.ones(n_times), [0.0]))[None, :]
+    cost = np.zeros(n_times + 1)
+    cost[-1] = 1.0
+    res = optimize.linprog(
+        cost,
+        A_ub=a_ub,
+        b_ub=np.zeros(rows.shape[0]),
+        A_eq=a_eq,
+        b_eq=[1.0],
+        bounds=[(0.0, None)] * n_times + [(None, None)],
+        method="highs",
+    )
+    if res.status != 0:
+        return math.inf, t, np.zeros(n_times)
+    x = np.asarray(res.x, dtype=float)
+    return float(x[-1]), t, x[:n_times]
 
-        def vib(y: FloatArray, pts: FloatArray = pts) -> FloatArray:
-            g, _ = _si_terms(y, n, pts, mu)
-            return np.asarray(1.0 - np.abs(g) ** 2 / vtol**2)
 
-        def vib_jac(y: FloatArray, pts: FloatArray = pts) -> FloatArray:
-            g, grad = _si_terms(y, n, pts, mu)
-            return np.asarray(-2.0 * np.real(np.conj(g)[:, None] * grad) / vtol**2)
+def _si_lp_start(
+    band: tuple[float, float], mu: complex, vtol: float, tau_max: float
+) -> tuple[FloatArray, FloatArray] | None:
+    """Impulses of the shortest gridded shaper the linear program finds feasible, or None.
 
-        cons: list[dict[str, Any]] = [
-            {
-                "type": "eq",
-                "fun": lambda y: np.array([np.sum(y[:n]) - 1.0]),
-                "jac": lambda y: np.concatenate((np.ones(n), np.zeros(n - 1)))[None, :],
-            },
-            {"type": "ineq", "fun": vib, "jac": vib_jac},
-        ]
-        if n > 2:
-            cons.append({"type": "ineq", "fun": lambda y: order @ y, "jac": lambda y: order})
-        sol = _minimize_slsqp(
-            lambda y: y[-1],
-            y,
-            jac=lambda y: np.concatenate((np.zeros(2 * n - 2), [1.0])),
-            bounds=bounds,
-            constraints=cons,
-            options={"maxiter": 500, "ftol": 1e-12},
-        )
-        y = np.asarray(sol.x, dtype=float)
-        if abs(np.sum(y[:n]) - 1.0) > 1e-10 or np.any(y[:n] < -1e-12):
+    The duration is grown by factors of 1.5 from half a period at the band's
+    top until the program is feasible (None past ``tau_max``), then bisected
+    to a relative :data:`_SI_LP_RTOL`. Returns ``(amplitudes, times)`` with
+    the grid amplitudes gathered into impulses: each pair of adjacent nonzero
+    grid amplitudes becomes one impulse at their centroid.
+    """
+    hi = band[1]
+    target = vtol * math.cos(math.pi / _SI_LP_SIDES)
+    found: dict[float, tuple[FloatArray, FloatArray]] = {}
+
+    def feasible(duration: float) -> bool:
+        s, t, a = _si_lp(duration, band, mu)
+        found[duration] = (t, a)
+        return s <= target
+
+    short, long_ = 0.0, math.pi / hi
+    while True:
+        long_ = min(long_, tau_max)
+        if feasible(long_):
+            break
+        if long_ >= tau_max:
             return None
-        if n > 2 and np.any(order @ y < -1e-12):
-            return None
-        peaks = _si_peaks(y, n, mu, fine)
-        over = peaks[np.abs(_si_terms(y, n, peaks, mu)[0]) > vtol * (1.0 + _SI_RTOL)]
-        if over.size == 0:
-            return y
-        grid = np.union1d(grid, over)
-    return None
+        short, long_ = long_, 1.5 * long_
+    while long_ - short > _SI_LP_RTOL * long_:
+        mid = 0.5 * (short + long_)
+        if feasible(mid):
+            long_ = mid
+        else:
+            short = mid
+    t, a = found[long_]
+    nonzero = np.flatnonzero(a > 1e-9)
+    runs: list[NDArray[np.intp]] = []
+    for run in np.split(nonzero, np.flatnonzero(np.diff(nonzero) > 1) + 1):
+        # An impulse between two grid times shows as a pair; longer runs stay as they are.
+        runs.extend([run] if run.size <= 2 else np.split(run, run.size))
+    amps = np.array([a[j].sum() for j in runs])
+    times = np.array([a[j] @ t[j] / a[j].sum() for j in runs])
+    return amps / amps.sum(), times - times[0]
+
+
+def _si_merge_to(amps: FloatArray, times: FloatArray, n: int) -> tuple[FloatArray, FloatArray]:
+    """Merge the two closest impulses, at their centroid, until at most ``n`` remain."""
+    amps, times = amps.copy(), times.copy()
+    while amps.size > n:
+        j = int(np.argmin(np.diff(times)))
+        a = amps[j] + amps[j + 1]
+        times[j] = (amps[j] * times[j] + amps[j + 1] * times[j + 1]) / a
+        amps[j] = a
+        amps, times = np.delete(amps, j + 1), np.delete(times, j + 1)
+    return amps, times - times[0]
 
 
 def _si_peaks(y: FloatArray, n: int, mu: complex, fine: FloatArray) -> FloatArray:
-    """Frequency ratios of the band edges and of every local maximum of V inside the band."""
+    """Frequency ratios of every interior local maximum of V over the band ``fine``."""
     v = np.abs(_si_terms(y, n, fine, mu)[0])
     _, maxs = _local_extrema(fine, v)
     h = fine[1] - fine[0]
-    peaks = [fine[0], fine[-1]]
+    peaks = []
     for r0 in maxs:
         res = optimize.minimize_scalar(
             lambda r: -abs(_si_terms(y, n, np.array([r]), mu)[0][0]),
@@ -1372,51 +1426,122 @@ def _si_peaks(y: FloatArray, n: int, mu: complex, fine: FloatArray) -> FloatArra
             options={"xatol": 1e-12},
         )
         peaks.append(float(res.x))
-    return np.asarray(peaks)
+    return np.asarray(peaks, dtype=float)
+
+
+def _si_max_vibration(y: FloatArray, n: int, mu: complex, fine: FloatArray) -> float:
+    """Largest V over the band: at its edges and at every interior local maximum."""
+    pts = np.concatenate(([fine[0], fine[-1]], _si_peaks(y, n, mu, fine)))
+    return float(np.max(np.abs(_si_terms(y, n, pts, mu)[0])))
+
+
+def _si_polish(
+    n: int, mu: complex, vtol: float, band: tuple[float, float], y0: FloatArray
+) -> FloatArray | None:
+    """Shortest n-impulse shaper near ``y0`` with V <= vtol over the band, or None.
+
+    SLSQP on V at an even grid of 16 ratios and at the current humps, which
+    are located again after each run (a local reduction of the semi-infinite
+    constraint). Each run may move an impulse time by at most
+    :data:`_SI_STEP_BOX`. The runs aim at ``vtol`` less a relative margin of
+    :data:`_SI_MARGINS`, tightened while a run ends just over ``vtol``; they
+    stop once a feasible run converges or no longer shortens the shaper.
+    """
+    lo, hi = band
+    base = np.linspace(lo, hi, 16)
+    fine = np.linspace(lo, hi, 4001)
+    # order @ y >= 0: tau_2 >= 0 and tau_{i+1} >= tau_i.
+    order = np.zeros((n - 1, 2 * n - 1))
+    order[0, n] = 1.0
+    for i in range(1, n - 1):
+        order[i, n + i - 1] = -1.0
+        order[i, n + i] = 1.0
+    ones = np.concatenate((np.ones(n), np.zeros(n - 1)))[None, :]
+    last = np.concatenate((np.zeros(2 * n - 2), [1.0]))
+    y = np.asarray(y0, dtype=float)
+    peaks = _si_peaks(y, n, mu, fine)
+    best: FloatArray | None = None
+    margin = 0
+    for _ in range(10):
+        pts = np.concatenate((base, peaks))
+        limit = vtol * (1.0 - _SI_MARGINS[margin])
+
+        def vib(y: FloatArray, pts: FloatArray = pts, limit: float = limit) -> FloatArray:
+            g, _ = _si_terms(y, n, pts, mu)
+            return np.asarray(1.0 - np.abs(g) ** 2 / limit**2)
+
+        def vib_jac(y: FloatArray, pts: FloatArray = pts, limit: float = limit) -> FloatArray:
+            g, grad = _si_terms(y, n, pts, mu)
+            return np.asarray(-2.0 * np.real(np.conj(g)[:, None] * grad) / limit**2)
+
+        cons: list[dict[str, Any]] = [
+            {"type": "eq", "fun": lambda y: np.array([np.sum(y[:n]) - 1.0]), "jac": lambda y: ones},
+            {"type": "ineq", "fun": vib, "jac": vib_jac},
+            {"type": "ineq", "fun": lambda y: order @ y, "jac": lambda y: order},
+        ]
+        bounds = [(0.0, 1.0)] * n + [(max(0.0, t - _SI_STEP_BOX), t + _SI_STEP_BOX) for t in y[n:]]
+        sol = _minimize_slsqp(
+            lambda y: y[-1],
+            y,
+            jac=lambda y: last,
+            bounds=bounds,
+            constraints=cons,
+            options={"maxiter": 100, "ftol": 1e-12},
+        )
+        y = np.asarray(sol.x, dtype=float)
+        peaks = _si_peaks(y, n, mu, fine)
+        pts_max = np.concatenate(([lo, hi], peaks))
+        v_max = float(np.max(np.abs(_si_terms(y, n, pts_max, mu)[0])))
+        ok = (
+            v_max <= vtol * (1.0 + _SI_RTOL)
+            and abs(np.sum(y[:n]) - 1.0) <= 1e-12
+            and bool(np.all(y[:n] >= -1e-14))
+            and bool(np.all(order @ y >= -1e-14))
+        )
+        if ok:
+            done = sol.status == 0 or (best is not None and best[-1] - y[-1] < 1e-6 * y[-1])
+            if best is None or y[-1] < best[-1]:
+                best = y
+            if done:
+                break
+        elif v_max < 1.01 * vtol:
+            margin = min(margin + 1, len(_SI_MARGINS) - 1)
+    return best
 
 
 @lru_cache(maxsize=64)
 def _si_normalized(
     zeta: float, vtol: float, lo: float, hi: float, max_impulses: int
 ) -> tuple[tuple[float, ...], tuple[float, ...]]:
-    root = math.sqrt(1.0 - zeta * zeta)
-    k = math.exp(-zeta * math.pi / root)
-    best: FloatArray | None = None
-    best_n = 0
-    first_feasible: int | None = None
-    for n in range(2, max_impulses + 1):
-        if first_feasible is not None and n > first_feasible + 1:
-            break
-        starts: list[FloatArray] = []
-        for spacing in (1.0, 0.8, 1.2):
-            binom = np.array([math.comb(n - 1, j) for j in range(n)], dtype=float)
-            a = binom * k ** np.arange(n)
-            starts.append(np.concatenate((a / a.sum(), spacing * np.pi * np.arange(1, n) / root)))
-        closed = {3: _ei_closed, 4: _ei2_closed, 5: _ei3_closed}.get(n)
-        if closed is not None:
-            a, t = closed(vtol)
-            a = a * k ** np.arange(n)
-            starts.append(np.concatenate((a / a.sum(), t[1:] / root)))
-        for y0 in starts:
-            y = _si_solve(n, zeta, vtol, (lo, hi), y0)
-            if y is None:
-                continue
-            if first_feasible is None:
-                first_feasible = n
-            if best is None or y[-1] < best[-1] - 1e-12:
-                best, best_n = y, n
-    if best is None:
+    """SI amplitudes and impulse angles (rad at w = 1 rad/s) for the ratio band [lo, hi]."""
+    mu = _mu(zeta)
+    band = (lo, hi)
+    start = _si_lp_start(band, mu, vtol, 2.0 * math.pi * max_impulses)
+    y: FloatArray | None = None
+    n = 0
+    if start is not None:
+        amps, times = _si_merge_to(*start, max_impulses)
+        n = amps.size
+        # One impulse leaves V = 1 everywhere, so a feasible program has at least two.
+        y = None if n < 2 else _si_polish(n, mu, vtol, band, np.concatenate((amps, times[1:])))
+    if y is None:
         raise InfeasibleShaperError(
             f"no positive shaper with up to {max_impulses} impulses keeps V <= {vtol} over "
             f"frequency ratios [{lo}, {hi}] at zeta = {zeta}"
         )
-    amps = best[:best_n]
-    taus = np.concatenate(([0.0], best[best_n:]))
+    fine = np.linspace(lo, hi, 4001)
+    amps = y[:n]
+    taus = np.concatenate(([0.0], y[n:]))
     keep = amps > 1e-12
     keep[0] = True
-    amps, taus = amps[keep], taus[keep]
-    amps, taus = _merge_impulses(amps, taus, 1e-12 * max(float(taus[-1]), 1.0))
-    return tuple((amps / amps.sum()).tolist()), tuple(taus.tolist())
+    # Drop vanishing impulses and merge coincident ones, if V still holds without them.
+    p_amps, p_taus = _merge_impulses(amps[keep], taus[keep], 1e-12 * max(float(taus[-1]), 1.0))
+    p_amps = p_amps / p_amps.sum()
+    m = p_amps.size
+    pruned = np.concatenate((p_amps, p_taus[1:]))
+    if m >= 2 and _si_max_vibration(pruned, m, mu, fine) <= vtol * (1.0 + _SI_RTOL):
+        amps, taus = p_amps, p_taus
+    return tuple(amps.tolist()), tuple(taus.tolist())
 
 
 def si_band(
@@ -1438,13 +1563,22 @@ def si_band(
         \forall\,\omega \in [\omega_{low}, \omega_{high}],\quad
         \sum_i A_i = 1,\quad A_i \ge 0,\quad t_{i+1} \ge t_i.
 
-    Solved with SLSQP (:func:`scipy.optimize.minimize`) on a frequency grid
-    refined by exchange (the humps of the candidate, located to
-    :math:`10^{-12}` with :func:`scipy.optimize.minimize_scalar`, are added
-    until the tolerance holds at every hump and band edge to a relative
-    :math:`10^{-10}`),
-    for 2, 3, ... impulses: the first feasible count and the next are tried
-    and the shorter kept.
+    Solved in two stages. A linear program (:func:`scipy.optimize.linprog`)
+    over impulses on a time grid, with :math:`|G|` bounded by a polygon
+    inscribed in the tolerance circle at a grid of frequencies, is bisected
+    on the duration: a global search whose solution gives the number of
+    impulses and their approximate amplitudes and times. SLSQP
+    (:func:`scipy.optimize.minimize`) then shortens that shaper with
+    continuous times, constraining :math:`V` on a grid and at the humps of
+    the candidate, which are located again (to :math:`10^{-12}` with
+    :func:`scipy.optimize.minimize_scalar`) after each run, until the
+    tolerance holds at every hump and band edge to a relative
+    :math:`10^{-10}`. SLSQP is a local method: the program's grid (steps of
+    0.1 rad at the band's top, a 12-sided polygon) is what steers it to the
+    shortest shaper rather than a longer local optimum. Durations up to
+    ``max_impulses`` periods of the band's centre frequency are searched; a
+    grid solution with more than ``max_impulses`` impulses has its closest
+    impulses merged before SLSQP.
 
     Parameters
     ----------
@@ -1455,7 +1589,7 @@ def si_band(
     vtol : float, optional
         Vibration tolerance, in (0, 1).
     max_impulses : int, optional
-        Largest number of impulses tried, >= 2.
+        Largest number of impulses, >= 2.
 
     Returns
     -------
@@ -1464,7 +1598,8 @@ def si_band(
     Raises
     ------
     InfeasibleShaperError
-        If no shaper with up to ``max_impulses`` impulses covers the band.
+        If no shaper with up to ``max_impulses`` impulses and that duration
+        is found to cover the band.
     """
     lo = check_positive(omega_low, "omega_low")
     hi = check_positive(omega_high, "omega_high")
@@ -1510,11 +1645,17 @@ def si(
     insensitivity : float, optional
         Requested normalized band width :math:`I`, in (0, 2).
     max_impulses : int, optional
-        Largest number of impulses tried, >= 2.
+        Largest number of impulses, >= 2.
 
     Returns
     -------
     Shaper
+
+    Raises
+    ------
+    InfeasibleShaperError
+        If no shaper with up to ``max_impulses`` impulses is found to cover
+        the band; see :func:`si_band`.
     """
     w = check_positive(omega, "omega")
     width = float(insensitivity)
