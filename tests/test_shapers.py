@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -447,6 +448,128 @@ def test_si_band_damped_wide_band():
     assert s.n_impulses >= 4  # wider than one EI hump can cover
 
 
+#: (vtol, zeta) -> insensitivities at which the SI shaper is checked; together the rows
+#: span vtol in {0.01, 0.05, 0.1} and zeta in {0, 0.05, 0.1} (EI's and EI2hump's own
+#: bands are checked below).
+SI_ROWS = {
+    (0.05, 0.0): (0.2, 0.4, 0.55, 0.8),
+    (0.01, 0.1): (0.1, 0.5, 1.0),
+    (0.1, 0.05): (0.3, 0.9),
+}
+SI_CASES = [(i, v, z) for (v, z), row in SI_ROWS.items() for i in row]
+SI_OMEGA = 3.1321
+
+
+@functools.cache
+def si_case(insens, vtol, zeta):
+    return si(SI_OMEGA, zeta, vtol, insens)
+
+
+@functools.cache
+def si_band_case(lo, hi, zeta, vtol):
+    return si_band(lo, hi, zeta, vtol)
+
+
+def direct_vibration(amps, times, omega, zeta):
+    """Vectorized V = exp(-zeta w t_n) sqrt(C^2 + S^2) over an array of frequencies."""
+    w = np.asarray(omega, dtype=float)[:, None]
+    t = np.asarray(times, dtype=float)[None, :]
+    a = np.asarray(amps, dtype=float)[None, :]
+    grow = a * np.exp(zeta * w * t)
+    wd = w * math.sqrt(1.0 - zeta**2)
+    c = np.sum(grow * np.cos(wd * t), axis=1)
+    s = np.sum(grow * np.sin(wd * t), axis=1)
+    return np.exp(-zeta * w[:, 0] * times[-1]) * np.hypot(c, s)
+
+
+def band_max_vibration(shaper, omega_low, omega_high, zeta):
+    """Largest V over the band: a fine grid, each grid maximum refined with Brent on the sum."""
+    w = np.linspace(omega_low, omega_high, 20001)
+    v = direct_vibration(shaper.amplitudes, shaper.times, w, zeta)
+    np.testing.assert_allclose(residual_vibration(shaper, w, zeta), v, rtol=1e-9, atol=1e-13)
+    worst = float(v.max())
+    h = w[1] - w[0]
+    for i in np.flatnonzero((v[1:-1] > v[:-2]) & (v[1:-1] >= v[2:])) + 1:
+        res = optimize.minimize_scalar(
+            lambda x: -percent_vibration(shaper.amplitudes, shaper.times, x, zeta),
+            bounds=(w[i] - h, w[i] + h),
+            method="bounded",
+            options={"xatol": 1e-13},
+        )
+        worst = max(worst, -float(res.fun))
+    return worst
+
+
+def assert_valid_shaper(s):
+    assert np.all(s.amplitudes > 0)
+    assert s.amplitudes.sum() == pytest.approx(1.0, abs=1e-12)
+    assert s.times[0] == 0.0 and np.all(np.diff(s.times) > 0)
+
+
+@pytest.mark.parametrize(("insens", "vtol", "zeta"), SI_CASES)
+def test_si_keeps_vibration_under_tolerance_over_the_band(insens, vtol, zeta):
+    s = si_case(insens, vtol, zeta)
+    assert_valid_shaper(s)
+    lo, hi = SI_OMEGA * (1 - insens / 2), SI_OMEGA * (1 + insens / 2)
+    assert band_max_vibration(s, lo, hi, zeta) <= vtol * (1 + 1e-9)
+    assert s.n_impulses <= 9
+
+
+@pytest.mark.parametrize(("vtol", "zeta"), list(SI_ROWS))
+def test_si_duration_grows_with_insensitivity(vtol, zeta):
+    # Centred bands are nested, so a wider one can never be covered faster.
+    durations = [si_case(i, vtol, zeta).duration for i in SI_ROWS[vtol, zeta]]
+    assert np.all(np.diff(durations) >= -1e-9 * max(durations))
+    assert durations[-1] > durations[0]
+
+
+def test_si_just_wider_than_ei_is_between_ei_and_ei2hump():
+    # The band where the former solver gave up: a 4-impulse shaper just over one period.
+    w, vtol = SI_OMEGA, 0.05
+    s = si_case(0.4, vtol, 0.0)
+    assert s.n_impulses == 4
+    assert ei(w).duration < s.duration < ei2hump(w).duration
+    assert insensitivity(s, w, 0.0, vtol) >= 0.4 - 1e-9
+
+
+def ei_family_bands(w, zeta, vtol):
+    e1 = insensitivity_band(ei(w, zeta, vtol), w, zeta, vtol)
+    e2 = insensitivity_band(ei2hump(w, zeta, vtol), w, zeta, vtol)
+    return (e1.omega_low, e1.omega_high), (e2.omega_low, e2.omega_high)
+
+
+@pytest.mark.parametrize("zeta", [0.0, 0.1])
+def test_si_over_ei_band_is_no_longer_than_ei(zeta):
+    w, vtol = SI_OMEGA, 0.05
+    (lo, hi), _ = ei_family_bands(w, zeta, vtol)
+    s = si_band_case(lo, hi, zeta, vtol)
+    assert_valid_shaper(s)
+    assert band_max_vibration(s, lo, hi, zeta) <= vtol * (1 + 1e-9)
+    assert s.duration <= ei(w, zeta, vtol).duration * (1 + 1e-6)
+    if zeta == 0.0:
+        # Undamped, EI's band is centred on w: this is si(w, 0, vtol, I) at EI's I = 0.3994.
+        assert lo + hi == pytest.approx(2 * w, rel=1e-12)
+        assert (hi - lo) / w == pytest.approx(0.3994, abs=1e-4)
+
+
+@pytest.mark.parametrize("zeta", [0.0, 0.1])
+def test_si_between_ei_and_ei2hump_bands_is_no_longer_than_ei2hump(zeta):
+    w, vtol = SI_OMEGA, 0.05
+    (lo1, hi1), (lo2, hi2) = ei_family_bands(w, zeta, vtol)
+    assert lo2 < lo1 and hi1 < hi2
+    long_ = ei2hump(w, zeta, vtol).duration
+    durations = []
+    for f in (0.05, 1.0):
+        lo, hi = lo1 + f * (lo2 - lo1), hi1 + f * (hi2 - hi1)
+        s = si_band_case(lo, hi, zeta, vtol)
+        assert band_max_vibration(s, lo, hi, zeta) <= vtol * (1 + 1e-9)
+        assert s.duration <= long_ * (1 + 1e-6)
+        durations.append(s.duration)
+    # The bands are nested, so the durations cannot decrease; all exceed EI's band's.
+    assert np.all(np.diff(durations) >= -1e-9 * long_)
+    assert durations[0] >= si_band_case(lo1, hi1, zeta, vtol).duration * (1 - 1e-9)
+
+
 def test_si_rejects_bad_band():
     with pytest.raises(ValueError, match="omega_high"):
         si_band(1.2, 1.0)
@@ -454,6 +577,8 @@ def test_si_rejects_bad_band():
         si(1.0, 0.0, 0.05, 2.5)
     with pytest.raises(InfeasibleShaperError):
         si_band(0.1, 10.0, 0.0, 0.01, max_impulses=3)
+    with pytest.raises(InfeasibleShaperError, match="up to 2 impulses"):
+        si(1.0, 0.0, 0.05, 1.0, max_impulses=2)
 
 
 # --------------------------------------------------------------------------- registry and input
