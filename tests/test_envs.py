@@ -183,7 +183,7 @@ def test_the_observation_holds_the_action_just_applied(env_id, kwargs):
     rng = np.random.default_rng(0)
     for _ in range(3):
         action = rng.uniform(-1.5, 1.5, size=len(env.actuated)).astype(np.float32)
-        obs, reward, *_, info = env.step(action)
+        obs, _, *_, info = env.step(action)
         np.testing.assert_array_equal(obs[idx], np.clip(action, -1, 1))
     # a repeated action costs no effort
     _, _, *_, info = env.step(obs[idx])
