@@ -24,7 +24,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-__all__ = ["MODELS", "policy_specs", "shipped_agents"]
+__all__ = ["MODELS", "main", "policy_specs", "shipped_agents", "sweep_table"]
 
 MODELS = Path(__file__).parent / "models"
 """Folder of the shipped agents (one run folder each)."""
@@ -145,3 +145,95 @@ def policy_specs(agent_dirs: Sequence[str | Path] | None = None) -> list[Any]:
             )
         )
     return specs
+
+
+def sweep_table(
+    runs: Sequence[str | Path],
+    baselines: Sequence[str] | None = None,
+    seeds: int = 3,
+    errors: Sequence[float] = (-0.2, -0.1, 0.1, 0.2),
+) -> str:
+    """Markdown table of agents and baselines over the nominal plant and the frequency errors.
+
+    Every run must be an agent of the same crane env; each runs on the drive
+    it was trained for, with the same scenarios (seeds 0..``seeds``-1) as
+    the baselines (default: ``zvd`` on the planar crane, ``mi_zv`` and
+    ``mi_zvd`` on the tower crane). Columns: mean residual swing over every
+    scenario (deg), its value at each frequency error, and the mean move time (s).
+    """
+    from baselines.evaluate import DRIVES, evaluate, frequency_scenarios, nominal_scenarios
+    from baselines.evaluate import policy_specs as baseline_specs
+
+    specs = policy_specs(agent_dirs=runs)
+    env_ids = {s.env_id for s in specs}
+    if len(env_ids) != 1 or None in env_ids:
+        raise ValueError(
+            f"the runs must be agents of one crane env, got {sorted(map(str, env_ids))}"
+        )
+    (env_id,) = env_ids
+    drives = {d for s in specs for d in s.drives}
+    if len(drives) != 1:
+        raise ValueError(f"the runs must share one training drive, got {sorted(drives)}")
+    (drive,) = drives
+    table = baseline_specs(env_id)
+    names = baselines if baselines is not None else (
+        ("zvd",) if env_id == PLANAR_ID else ("mi_zv", "mi_zvd")
+    )  # fmt: skip
+    kwargs = DRIVES[drive]
+    scenarios = nominal_scenarios(env_id, seeds, env_kwargs=kwargs) + frequency_scenarios(
+        env_id, seeds, errors=errors, env_kwargs=kwargs
+    )
+    result = evaluate([table[n] for n in names] + specs, scenarios, progress=False)
+    cols = [0.0, *errors]
+    order = sorted(cols)
+    header = (
+        "| policy | mean residual swing (deg) | "
+        + " | ".join(f"{100 * e:+.0f} %" for e in order)
+        + " | mean move time (s) |"
+    )
+    lines = [header, "|" + "---|" * (len(order) + 3)]
+    for name in result.unique("policy"):
+        rows = result.select(policy=name)
+        per = [_deg(rows.select(frequency_error=e).values("residual_swing").mean()) for e in order]
+        lines.append(
+            f"| `{name}` | {_deg(rows.values('residual_swing').mean()):.3f} | "
+            + " | ".join(f"{v:.3f}" for v in per)
+            + f" | {rows.values('move_time').mean():.2f} |"
+        )
+    note = (
+        f"{env_id.split('/')[-1]}, {drive} drive; nominal plant and natural-frequency errors "
+        f"(cable length), seeds 0..{seeds - 1} each; residual swing in degrees."
+    )
+    return note + "\n\n" + "\n".join(lines) + "\n"
+
+
+def _deg(x: float) -> float:
+    import math
+
+    return math.degrees(float(x))
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """``python -m agents.compare RUN [RUN ...]``: the sweep table of agents beside baselines."""
+    import argparse
+    import sys
+
+    parser = argparse.ArgumentParser(
+        prog="python -m agents.compare",
+        description="Residual swing of learned agents (run folders of one crane env) beside "
+        "the baselines, over the nominal plant and natural-frequency errors of -20..+20 %.",
+    )
+    parser.add_argument("runs", nargs="+", type=Path, help="agent run folders")
+    parser.add_argument("--baselines", nargs="*", default=None, help="baseline policy names")
+    parser.add_argument("--seeds", type=int, default=3, help="seeds per scenario (default 3)")
+    args = parser.parse_args(argv)
+    try:
+        print(sweep_table(args.runs, args.baselines, args.seeds), end="")
+    except (ValueError, ImportError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

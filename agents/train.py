@@ -495,7 +495,7 @@ def train(
     if residual:
         from agents.residual import ResidualCommand
 
-        command = ResidualCommand.for_env(
+        residual_command = ResidualCommand.for_env(
             residual_base(env_id, merged_env_kwargs, residual),
             eval_env,
             float(residual.get("scale", 0.25)),
@@ -506,7 +506,7 @@ def train(
         obs_transform = None
 
         def as_policy(m: Any) -> Agent:
-            return Agent(m, config, live_stats, command)
+            return Agent(m, config, live_stats, residual_command)
 
     per_call = max(n_envs, 1)
     evaluation_cb = residual_swing_callback(
