@@ -494,24 +494,6 @@ def _same_policy(policy: Any, env: Any) -> Any:
     return policy
 
 
-class _ModelPolicy:
-    """An SB3 model in training behind its current (frozen) observation normalization."""
-
-    def __init__(self, model: Any) -> None:
-        self.model = model
-        self.normalizer = model.get_vec_normalize_env()
-
-    def predict(
-        self,
-        observation: Any,
-        state: Any = None,
-        episode_start: Any = None,
-        deterministic: bool = True,
-    ) -> Any:
-        obs = observation if self.normalizer is None else self.normalizer.normalize_obs(observation)
-        return self.model.predict(obs, state, episode_start, deterministic)
-
-
 def robust_evaluation(
     build: Any,
     env_id: str,
@@ -692,8 +674,15 @@ def _trial(config: dict[str, Any]) -> None:
             out.update(timesteps=int(timesteps), start_timesteps=start, final=int(final))
             return out
 
+        policy_config = {
+            **resolved,
+            "env_id": env_id,
+            "env_kwargs": {**(resolved.get("env_kwargs") or {}), **env_kwargs},
+        }
+
         def report(model: Any) -> None:
-            result = evaluation(functools.partial(_same_policy, _ModelPolicy(model)))
+            live = T.policy_from_model(model, policy_config, model.get_vec_normalize_env())
+            result = evaluation(functools.partial(_same_policy, live))
             metrics = metrics_of(result, model.num_timesteps, final=False)
             reports.append({**metrics, "by_error": result["by_error"]})
             with tempfile.TemporaryDirectory(dir=work) as folder:

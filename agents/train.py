@@ -292,6 +292,26 @@ def load_agent(run_dir: str | Path, env: Any = None) -> Any:
     if stats_path.is_file():
         with stats_path.open("rb") as f:
             stats = pickle.load(f)  # trusted file, written by train()
+    return policy_from_model(model, config, stats, env)
+
+
+def policy_from_model(
+    model: Any, config: Mapping[str, Any], stats: Any = None, env: Any = None
+) -> Any:
+    """Wrap a model (trained or in training) as the policy :func:`load_agent` returns.
+
+    Parameters
+    ----------
+    model : stable_baselines3 model
+        The model.
+    config : mapping
+        Its resolved config (``env_id``, ``env_kwargs``, ``residual``).
+    stats : VecNormalize, optional
+        Observation statistics to normalize with (``model.get_vec_normalize_env()``).
+    env : gymnasium.Env, optional
+        The nominal env a residual agent's base policy is designed on
+        (default: built from ``env_id`` and ``env_kwargs``).
+    """
     residual = config.get("residual")
     command = None
     if residual:
@@ -313,7 +333,7 @@ def load_agent(run_dir: str | Path, env: Any = None) -> Any:
         )
         if env is None:
             nominal.close()
-    return Agent(model, config, stats, command)
+    return Agent(model, dict(config), stats, command)
 
 
 class Agent:
@@ -493,20 +513,13 @@ def train(
     obs_transform = _frozen_normalizer(vec_env) if normalize else None
     as_policy = None
     if residual:
-        from agents.residual import ResidualCommand
-
-        residual_command = ResidualCommand.for_env(
-            residual_base(env_id, merged_env_kwargs, residual),
-            eval_env,
-            float(residual.get("scale", 0.25)),
-            float(residual.get("deadband", 0.01)),
-            float(residual.get("window", 0.3)),
-        )
         live_stats = vec_env if normalize else None
         obs_transform = None
+        live = policy_from_model(model, {**config, "env_id": env_id}, live_stats)
 
-        def as_policy(m: Any) -> Agent:
-            return Agent(m, config, live_stats, residual_command)
+        def as_policy(m: Any) -> Any:
+            live.model = m
+            return live
 
     per_call = max(n_envs, 1)
     evaluation_cb = residual_swing_callback(

@@ -14,88 +14,112 @@ from baselines.evaluate import policy_specs, rollout
 
 PLANAR = "crane_envs/PlanarCrane-v0"
 TOWER = "crane_envs/TowerCrane-v0"
+CASES = [(PLANAR, "zvd", {}), (TOWER, "mi_zv", {"actuated": ("slew",)})]
 
 
 def _wrapped(env_id: str, base: str, plant: dict | None = None, **kw):
-    nominal = gym.make(env_id, **kw.pop("env_kwargs", {}))
+    env_kwargs = kw.pop("env_kwargs", {})
+    nominal = gym.make(env_id, **env_kwargs)
     policy = build_base_policy(env_id, base, nominal)
-    env = gym.make(env_id, **{**dict(nominal.unwrapped.spec.kwargs), **(plant or {})})
+    env = gym.make(env_id, **{**env_kwargs, **(plant or {})})
     return ResidualShaping(env, policy, **kw), nominal
 
 
-@pytest.mark.parametrize(
-    ("env_id", "base", "env_kwargs"),
-    [(PLANAR, "zvd", {}), (TOWER, "mi_zv", {"actuated": ("slew",)})],
-)
+class _Constant:
+    """A stand-in model whose action is fixed (SB3's predict signature)."""
+
+    def __init__(self, value: float, n: int) -> None:
+        self.action = np.full(n, value, dtype=np.float32)
+
+    def predict(self, obs, state=None, episode_start=None, deterministic=True):
+        return self.action, None
+
+
+def _agent(env_id: str, base: str, env_kwargs: dict, value: float, **kw):
+    from agents.train import Agent
+
+    nominal = gym.make(env_id, **env_kwargs)
+    command = ResidualCommand.for_env(
+        build_base_policy(env_id, base, nominal), nominal, kw.get("scale", 0.3),
+        kw.get("deadband", 0.01), kw.get("window", 0.4),
+    )  # fmt: skip
+    return Agent(_Constant(value, len(nominal.unwrapped.actuated)), {}, None, command)
+
+
+@pytest.mark.parametrize(("env_id", "base", "env_kwargs"), CASES)
 def test_a_zero_correction_is_the_baseline_policy_exactly(env_id, base, env_kwargs):
-    plant = {"cable_length": 0.8}
-    wrapped, nominal = _wrapped(env_id, base, plant, env_kwargs=env_kwargs, scale=0.3)
-    # the baseline alone, through the evaluation harness's rollout
-    spec = policy_specs(env_id)[base]
-    ref_env = gym.make(env_id, **{**env_kwargs, **plant})
-    ref = rollout(ref_env, spec.build(nominal), seed=4)
-    n_act = len(env_kwargs.get("actuated", ("trolley",)))
+    plant = {**env_kwargs, "cable_length": 0.8}
+    nominal = gym.make(env_id, **env_kwargs)
+    ref = rollout(gym.make(env_id, **plant), policy_specs(env_id)[base].build(nominal), seed=4)
+    # a loaded agent acting on every step of a full episode
+    agent = _agent(env_id, base, env_kwargs, 0.0)
+    mine = rollout(gym.make(env_id, **plant), agent, seed=4)
+    assert mine.metrics == ref.metrics
+    # the training wrapper: one window, ending with the residual swing at rest
+    wrapped, _ = _wrapped(env_id, base, {"cable_length": 0.8}, env_kwargs=env_kwargs, window=0.4)
     obs, _ = wrapped.reset(seed=4)
     assert obs.shape == wrapped.observation_space.shape
+    assert obs[-2] == 1.0 and obs[-1] == 0.0  # after the base command, at its end
+    steps = 0
     while True:
-        obs, reward, terminated, truncated, info = wrapped.step(np.zeros(n_act))
-        assert math.isfinite(reward)
+        obs, reward, terminated, truncated, info = wrapped.step(np.zeros_like(agent.model.action))
+        steps += 1
         if terminated or truncated:
             break
-    assert info["episode_metrics"] == ref.metrics
+    assert steps == 20  # 0.4 s of 20 ms steps
+    # at rest vs the largest amplitude after it: the same up to the integration error
+    assert info["residual_swing"] == pytest.approx(ref.metrics["residual_swing"], rel=5e-3)
+    err = info["final_position_error"]
+    assert err == pytest.approx(ref.metrics["final_position_error"], abs=1e-9)
+    assert reward == pytest.approx(-math.degrees(info["residual_swing"]) - 10.0 * err)
 
 
-def test_corrections_are_scaled_deadbanded_windowed_and_stop_exactly():
+def test_corrections_are_scaled_deadbanded_and_windowed():
     wrapped, _ = _wrapped(PLANAR, "zvd", scale=0.2, deadband=0.05, window=0.5)
     cmd = wrapped.command
-    obs, _ = wrapped.reset(seed=0)
-    base = wrapped._base
-    # during the base command the correction is off by default
-    np.testing.assert_array_equal(cmd.combine(base, [1.0]), base.astype(np.float32))
-    while not cmd.after:
-        obs, *_ = wrapped.step([0.0])
-    assert obs[-2] == 1.0 and obs[-1] == 0.0  # after flag, time since the end
+    wrapped.reset(seed=0)
+    assert cmd.after and cmd.in_window
     np.testing.assert_allclose(cmd.combine(np.zeros(1), [1.0]), [0.2])
     np.testing.assert_allclose(cmd.combine(np.zeros(1), [-0.2]), [0.0])  # |0.04| < 0.05
     np.testing.assert_allclose(cmd.combine(np.zeros(1), [9.0]), [0.2])  # clipped action
-    # full corrections for the window, then nothing: the crane comes to rest
+    np.testing.assert_allclose(cmd.combine(np.full(1, 0.9), [1.0]), [1.0])  # clipped command
     previous = list(wrapped.unwrapped.observation_names).index("trolley.previous_action")
-    actions = []
-    for _ in range(60):
-        obs, _, terminated, truncated, info = wrapped.step([1.0])
-        actions.append(obs[previous])
-    end = wrapped.command._end
-    assert wrapped.command._now - end >= 0.5
-    assert actions[0] == pytest.approx(0.2, abs=1e-6)
-    assert actions[-1] == 0.0
-    while not (terminated or truncated):
-        obs, _, terminated, truncated, info = wrapped.step([1.0])
-    m = info["episode_metrics"]
-    assert m["move_completed"]
-    assert m["move_time"] <= end + 0.5 + 0.25  # the window plus the drive's stop (0.1 m/s)
+    obs, *_ = wrapped.step([1.0])
+    assert obs[previous] == pytest.approx(0.2, abs=1e-6)  # the correction was applied
+    # outside the window the action is ignored
+    cmd2 = ResidualCommand.for_env(cmd.base, wrapped.env, 0.2, 0.05, 0.5)
+    cmd2.reset()
+    np.testing.assert_array_equal(cmd2.combine(np.full(1, 0.3), [1.0]), [np.float32(0.3)])
 
 
-def test_reward_weights_the_swing_after_the_base_command():
+def test_a_full_correction_lasts_the_window_and_the_crane_stops():
+    base = _agent(PLANAR, "zvd", {}, 0.0, scale=0.2, window=0.5)
+    agent = _agent(PLANAR, "zvd", {}, 1.0, scale=0.2, window=0.5)
+    ref = rollout(gym.make(PLANAR), base, seed=2, record_trace=True)
+    out = rollout(gym.make(PLANAR), agent, seed=2, record_trace=True)
+    assert out.metrics["move_completed"]
+    # it moves on at 0.1 m/s for 0.5 s after the base command, then stops (1 m/s^2)
+    assert ref.metrics["move_time"] < out.metrics["move_time"] <= ref.metrics["move_time"] + 0.62
+    assert out.metrics["final_position_error"] > 0.04
+    different = np.flatnonzero(np.any(out.actions != ref.actions, axis=1))
+    assert different.size == 25  # 0.5 s of 20 ms steps
+    np.testing.assert_allclose(out.actions[different], 0.2, atol=1e-6)
+
+
+def test_effort_and_weights_enter_the_reward():
     wrapped, _ = _wrapped(
-        PLANAR, "zvd", {"cable_length": 0.7},
-        reward={"swing_during": 0.0, "swing_after": 3.0, "position": 0.0, "effort": 0.0},
-    )  # fmt: skip
+        PLANAR, "zvd", {"cable_length": 0.7}, reward={"swing": 2.0, "position": 0.0, "effort": 1.0}
+    )
     wrapped.reset(seed=1)
-    during = after = 0.0
+    _, r_first, *_, info = wrapped.step([1.0])
+    assert r_first == pytest.approx(info["reward_terms"]["effort"])
+    assert r_first < 0.0  # the action changed from 0 to the correction
     while True:
-        was_after = wrapped.command.after
-        _, reward, terminated, truncated, info = wrapped.step([0.0])
-        dt = wrapped.unwrapped.control_dt
-        amp = math.degrees(info["swing_amplitude"])
-        expected = -3.0 * amp * amp * dt if was_after else 0.0
-        assert reward == pytest.approx(expected, rel=1e-9, abs=1e-15)
-        if was_after:
-            after += reward
-        else:
-            during += reward
+        _, reward, terminated, truncated, info = wrapped.step([1.0])
         if terminated or truncated:
             break
-    assert during == 0.0 and after < 0.0
+    amp = math.degrees(info["residual_swing"])
+    assert reward == pytest.approx(-2.0 * amp, rel=1e-9)
 
 
 @pytest.mark.parametrize(
@@ -103,9 +127,9 @@ def test_reward_weights_the_swing_after_the_base_command():
     [
         ({"scale": 0.0}, "scale"),
         ({"scale": 0.1, "deadband": 0.2}, "deadband"),
-        ({"window": -1.0}, "window"),
-        ({"reward": {"speed": 1.0}}, "unknown factor"),
-        ({"reward": {"motion": -1.0}}, "motion"),
+        ({"window": 0.0}, "window"),
+        ({"reward": {"speed": 1.0}}, "unknown weight"),
+        ({"reward": {"swing": -1.0}}, "swing"),
     ],
 )
 def test_bad_residual_arguments_name_themselves(kwargs, match):
@@ -120,10 +144,5 @@ def test_bad_actions_raise_and_unknown_bases_are_named():
         wrapped.step([math.nan])
     with pytest.raises(ValueError, match="unknown base policy"):
         build_base_policy(PLANAR, "mi_zv", nominal)
-
-
-def test_residual_command_checks_its_layout():
-    env = gym.make(PLANAR)
-    base = build_base_policy(PLANAR, "zv", env)
-    cmd = ResidualCommand.for_env(base, env, 0.1, 0.0, 0.0)
-    assert cmd.n_actions == 1 and cmd.window == 0.0
+    with pytest.raises(ValueError, match="window"):
+        ResidualCommand.for_env(wrapped.command.base, nominal, 0.1, 0.0, -1.0)

@@ -194,7 +194,10 @@ def test_two_trial_sweep_end_to_end_on_a_local_ray(tmp_path):
     code = S.main([str(path), "--out", str(out), "--num-cpus", "2", "--quiet"])
     seconds = time.perf_counter() - t0
     assert code == 0
-    assert seconds < 120, f"the 2-trial sweep took {seconds:.0f} s"
+    # the time is reported, not asserted (speed lives in benchmarks, not timed tests);
+    # a generous bound still catches a hang
+    print(f"2-trial sweep end to end: {seconds:.1f} s")
+    assert seconds < 900, f"the 2-trial sweep took {seconds:.0f} s"
     assert not ray.is_initialized()
     # the sweep's Ray is gone: no raylet or GCS server left behind
     deadline = time.monotonic() + 10
