@@ -21,6 +21,7 @@ default:
   normalize: true
 
 crane_envs/PlanarCrane-v0:
+  n_timesteps: 300000
   env_kwargs: {}
   randomize: {frequency_error: [-0.2, 0.2]}
   residual: {base: zvd, scale: 0.3, deadband: 0.01, window: 0.4}
@@ -29,8 +30,12 @@ crane_envs/PlanarCrane-v0:
 crane_envs/TowerCrane-v0:
   env_kwargs: {actuated: [slew]}
   randomize: {frequency_error: [-0.2, 0.2]}
-  residual: {base: mi_zv, scale: 0.2, deadband: 0.01, window: 4.0}
-  policy_kwargs: {net_arch: [64, 64], log_std_init: -1.0}
+  n_timesteps: 300000
+  n_steps: 1024
+  gamma: 0.99
+  learning_rate: 0.0001
+  residual: {base: mi_zv, scale: 0.1, deadband: 0.01, window: 3.0, reward: {position: 2.0}}
+  policy_kwargs: {net_arch: [64, 64], log_std_init: -1.5}
 
 crane_envs/ShaperDesign-v0:
   n_timesteps: 1000000
