@@ -81,6 +81,18 @@ from dataclasses import dataclass, field
 import pymunk
 
 from crane_envs.modal import ModalModel
+from crane_envs.physics.checks import (
+    FORCE_RANGE,
+    LENGTH_RANGE,
+    MASS_RANGE,
+    MAX_POSITION,
+    MAX_RATE,
+    PHYSICS_DT_RANGE,
+    STIFFNESS_RANGE,
+    interval,
+    real,
+    real_sequence,
+)
 from crane_envs.physics.drives import Drive, DriveSpec
 
 __all__ = [
@@ -103,27 +115,8 @@ ONE_HZ_STIFFNESS = 2.0 * math.pi**2
 """Spring stiffness (N/m) that puts two 1 kg masses' mode at 1 Hz: (2 pi)^2 / 2."""
 
 
-def _positive(name: str, value: float) -> float:
-    value = float(value)
-    if not (math.isfinite(value) and value > 0):
-        raise ValueError(f"{name} must be finite and > 0, got {value!r}")
-    return value
-
-
-def _interval(name: str, value: Sequence[float]) -> tuple[float, float]:
-    try:
-        lo, hi = (float(v) for v in value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be (low, high), got {value!r}") from None
-    if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
-        raise ValueError(f"{name} must be (low, high) with low < high, got {value!r}")
-    return lo, hi
-
-
 def _damping_ratio(name: str, c: float, reduced_mass: float, omega: float) -> float:
-    c = float(c)
-    if not (math.isfinite(c) and c >= 0):
-        raise ValueError(f"{name} must be finite and >= 0 N s/m, got {c!r}")
+    c = real(name, c, 0.0, unit="N s/m")
     zeta = c / (2.0 * reduced_mass * omega)
     if zeta >= 1.0:
         raise ValueError(
@@ -131,6 +124,22 @@ def _damping_ratio(name: str, c: float, reduced_mass: float, omega: float) -> fl
             f"(c < {2.0 * reduced_mass * omega:.6g} N s/m)"
         )
     return zeta
+
+
+MAX_OMEGA_DT = 1.0
+"""Largest ``natural_frequency * physics_dt``: at least 2 pi substeps per period.
+
+The leapfrog scheme is unstable beyond 2; at 1 its frequency error is about 4 %.
+"""
+
+
+def _check_resolution(omega: float, physics_dt: float, names: str) -> None:
+    """Refuse a substep too long for the mode (``omega * physics_dt > MAX_OMEGA_DT``)."""
+    if omega * physics_dt > MAX_OMEGA_DT:
+        raise ValueError(
+            f"physics_dt = {physics_dt!r} s does not resolve the mode at {omega:.6g} rad/s set by "
+            f"{names}: natural_frequency * physics_dt must be <= {MAX_OMEGA_DT:g}"
+        )
 
 
 def force_input_spec(max_force: float) -> DriveSpec:
@@ -146,7 +155,7 @@ def force_input_spec(max_force: float) -> DriveSpec:
     max_force : float
         Force limit, N, > 0.
     """
-    return DriveSpec(_positive("max_force", max_force), math.inf, 0.0, True)
+    return DriveSpec(real("max_force", max_force, *FORCE_RANGE, unit="N"), math.inf, 0.0, True)
 
 
 def _envelope(q: float, q_dot: float, omega: float, zeta: float) -> float:
@@ -166,14 +175,11 @@ def _initial_deflection(
     """Check an initial ``(q, q_dot)`` spring deflection (m, m/s); default at rest."""
     if deflection is None:
         return 0.0, 0.0
-    values = [float(v) for v in deflection]
-    if (
-        len(values) != 2
-        or not all(math.isfinite(v) for v in values)
-        or abs(values[0]) >= rest_length
-    ):
+    values = real_sequence("deflection", deflection, 2)
+    if abs(values[0]) >= rest_length or abs(values[1]) > MAX_RATE:
         raise ValueError(
-            f"deflection must be two finite values with |q| < rest_length, got {deflection!r}"
+            f"deflection must be two finite values with |q| < rest_length and "
+            f"|q_dot| <= {MAX_RATE:g} m/s, got {deflection!r}"
         )
     return values[0], values[1]
 
@@ -218,12 +224,29 @@ class TwoMassConfig:
 
     def __post_init__(self) -> None:
         """Check every parameter; errors name the argument."""
-        for name in ("mass1", "mass2", "stiffness", "rest_length", "max_force", "physics_dt"):
-            _positive(name, getattr(self, name))
-        if self.u2_on not in ("M1", "M2"):
+        values: dict[str, object] = {
+            "mass1": real("mass1", self.mass1, *MASS_RANGE, unit="kg"),
+            "mass2": real("mass2", self.mass2, *MASS_RANGE, unit="kg"),
+            "stiffness": real("stiffness", self.stiffness, *STIFFNESS_RANGE, unit="N/m"),
+            "rest_length": real("rest_length", self.rest_length, *LENGTH_RANGE, unit="m"),
+            "max_force": real("max_force", self.max_force, *FORCE_RANGE, unit="N"),
+            "physics_dt": real("physics_dt", self.physics_dt, *PHYSICS_DT_RANGE, unit="s"),
+            "track_limits": interval(
+                "track_limits",
+                self.track_limits,
+                -MAX_POSITION,
+                MAX_POSITION,
+                strict=True,
+                unit="m",
+            ),
+        }
+        for name, value in values.items():
+            object.__setattr__(self, name, value)
+        if not isinstance(self.u2_on, str) or self.u2_on not in ("M1", "M2"):
             raise ValueError(f"u2_on must be 'M1' or 'M2', got {self.u2_on!r}")
-        _interval("track_limits", self.track_limits)
+        _check_resolution(self.natural_frequency, self.physics_dt, "stiffness, mass1 and mass2")
         _damping_ratio("damping", self.damping, self.reduced_mass, self.natural_frequency)
+        object.__setattr__(self, "damping", float(self.damping))
 
     @property
     def total_mass(self) -> float:
@@ -436,18 +459,28 @@ class BeamSpringMassConfig:
 
     def __post_init__(self) -> None:
         """Check every parameter; errors name the argument."""
-        for name in ("beam_length", "mass", "stiffness", "rest_length", "physics_dt"):
-            _positive(name, getattr(self, name))
-        lo, hi = _interval("theta_limits", self.theta_limits)
+        values: dict[str, object] = {
+            "beam_length": real("beam_length", self.beam_length, *LENGTH_RANGE, unit="m"),
+            "mass": real("mass", self.mass, *MASS_RANGE, unit="kg"),
+            "stiffness": real("stiffness", self.stiffness, *STIFFNESS_RANGE, unit="N/m"),
+            "rest_length": real("rest_length", self.rest_length, *LENGTH_RANGE, unit="m"),
+            "physics_dt": real("physics_dt", self.physics_dt, *PHYSICS_DT_RANGE, unit="s"),
+            "theta_limits": interval("theta_limits", self.theta_limits, strict=True, unit="rad"),
+        }
+        for name, value in values.items():
+            object.__setattr__(self, name, value)
+        lo, hi = self.theta_limits
         if not (-0.5 * math.pi <= lo <= 0.0 <= hi <= 0.5 * math.pi):
             raise ValueError(
                 f"theta_limits must lie within [-pi/2, pi/2] and include 0, got "
                 f"{self.theta_limits!r}"
             )
+        _check_resolution(self.natural_frequency, self.physics_dt, "stiffness and mass")
         for name in ("x1", "theta"):
             if not isinstance(getattr(self, name), DriveSpec):
                 raise TypeError(f"{name} must be a DriveSpec, got {getattr(self, name)!r}")
         _damping_ratio("damping", self.damping, self.mass, self.natural_frequency)
+        object.__setattr__(self, "damping", float(self.damping))
 
     @property
     def natural_frequency(self) -> float:

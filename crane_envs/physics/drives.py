@@ -22,8 +22,11 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
-__all__ = ["Drive", "DriveSpec"]
+from crane_envs.physics.checks import ACCELERATION_RANGE, SPEED_RANGE, flag, real
+
+__all__ = ["Drive", "DriveSpec", "drive_spec"]
 
 
 @dataclass(frozen=True)
@@ -51,13 +54,43 @@ class DriveSpec:
     ideal: bool = False
 
     def __post_init__(self) -> None:
-        """Check the limits."""
-        if not (math.isfinite(self.max_speed) and self.max_speed > 0):
-            raise ValueError(f"max_speed must be finite and > 0, got {self.max_speed!r}")
-        if not (self.max_acceleration > 0) or math.isnan(self.max_acceleration):
-            raise ValueError(f"max_acceleration must be > 0, got {self.max_acceleration!r}")
-        if not (math.isfinite(self.time_constant) and self.time_constant >= 0):
-            raise ValueError(f"time_constant must be finite and >= 0 s, got {self.time_constant!r}")
+        """Check the limits (errors name the field) and store them as floats."""
+        fields = (
+            ("max_speed", real("max_speed", self.max_speed, 0.0, low_open=True)),
+            (
+                "max_acceleration",
+                real("max_acceleration", self.max_acceleration, 0.0, low_open=True, allow_inf=True),
+            ),
+            ("time_constant", real("time_constant", self.time_constant, 0.0, unit="s")),
+            ("ideal", flag("ideal", self.ideal)),
+        )
+        for name, value in fields:
+            object.__setattr__(self, name, value)
+
+
+def drive_spec(
+    max_speed: tuple[str, Any],
+    max_acceleration: tuple[str, Any],
+    time_constant: tuple[str, Any],
+    ideal: tuple[str, Any],
+    unit: str = "m",
+) -> DriveSpec:
+    """Build a :class:`DriveSpec` from env arguments, checked under the env's own names.
+
+    Each parameter is ``(argument name, value)``, e.g.
+    ``("hoist_max_speed", 0.2)``. Speeds must lie in
+    :data:`~crane_envs.physics.checks.SPEED_RANGE`, accelerations in
+    :data:`~crane_envs.physics.checks.ACCELERATION_RANGE` or be ``inf``, the
+    time constant be finite and >= 0 s; ``unit`` is the drive's length unit
+    (``"m"`` or ``"rad"``) for the messages.
+    """
+    (vn, v), (an, a), (tn, t), (idn, i) = max_speed, max_acceleration, time_constant, ideal
+    return DriveSpec(
+        real(vn, v, *SPEED_RANGE, unit=f"{unit}/s"),
+        real(an, a, *ACCELERATION_RANGE, unit=f"{unit}/s^2", allow_inf=True),
+        real(tn, t, 0.0, unit="s"),
+        flag(idn, i),
+    )
 
 
 class Drive:

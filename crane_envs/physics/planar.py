@@ -46,14 +46,27 @@ Angles are measured from the downward vertical, positive when the body lies at
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
 import pymunk
+from pymunk._chipmunk import ffi as _ffi
 from pymunk._chipmunk import lib as _cp
 
 from crane_envs.modal import ModalModel
+from crane_envs.physics.checks import (
+    LENGTH_RANGE,
+    MASS_RANGE,
+    MAX_POSITION,
+    MAX_RATE,
+    PHYSICS_DT_RANGE,
+    flag,
+    interval,
+    real,
+    real_sequence,
+)
 from crane_envs.physics.drives import Drive, DriveSpec
 
 __all__ = ["GRAVITY", "PlanarCraneConfig", "PlanarCraneModel", "double_pendulum_linearization"]
@@ -71,13 +84,6 @@ _set_velocity = _cp.cpBodySetVelocity
 _get_position = _cp.cpBodyGetPosition
 _get_velocity = _cp.cpBodyGetVelocity
 _set_gravity = _cp.cpSpaceSetGravity
-
-
-def _check_positive(name: str, value: float) -> float:
-    value = float(value)
-    if not (math.isfinite(value) and value > 0):
-        raise ValueError(f"{name} must be finite and > 0, got {value!r}")
-    return value
 
 
 @dataclass(frozen=True)
@@ -143,30 +149,46 @@ class PlanarCraneConfig:
     gravity: float = GRAVITY
 
     def __post_init__(self) -> None:
-        """Check every physical parameter; errors name the argument."""
-        _check_positive("cable_length", self.cable_length)
-        _check_positive("payload_mass", self.payload_mass)
-        _check_positive("physics_dt", self.physics_dt)
-        _check_positive("gravity", self.gravity)
-        _check_positive("hook_mass", self.hook_mass)
-        _check_positive("rigging_length", self.rigging_length)
-        _check_positive("trolley_travel", self.trolley_travel)
-        z = float(self.damping_ratio)
-        if not (math.isfinite(z) and 0.0 <= z < 1.0):
-            raise ValueError(f"damping_ratio must lie in [0, 1), got {self.damping_ratio!r}")
-        lo, hi = (float(v) for v in self.cable_length_limits)
-        if not (0 < lo < hi and math.isfinite(hi)):
-            raise ValueError(
-                f"cable_length_limits must satisfy 0 < low < high, got {self.cable_length_limits!r}"
-            )
+        """Check every physical parameter (errors name the argument); store floats and bools.
+
+        Lengths lie in :data:`~crane_envs.physics.checks.LENGTH_RANGE`, masses in
+        :data:`~crane_envs.physics.checks.MASS_RANGE`, ``physics_dt`` in
+        :data:`~crane_envs.physics.checks.PHYSICS_DT_RANGE` and the rail within
+        ``±``:data:`~crane_envs.physics.checks.MAX_POSITION`.
+        """
+        values: dict[str, object] = {
+            "cable_length": real("cable_length", self.cable_length, *LENGTH_RANGE, unit="m"),
+            "payload_mass": real("payload_mass", self.payload_mass, *MASS_RANGE, unit="kg"),
+            "damping_ratio": real("damping_ratio", self.damping_ratio, 0.0, 1.0, high_open=True),
+            "physics_dt": real("physics_dt", self.physics_dt, *PHYSICS_DT_RANGE, unit="s"),
+            "gravity": real("gravity", self.gravity, 0.0, 1e3, low_open=True, unit="m/s^2"),
+            "hook_mass": real("hook_mass", self.hook_mass, *MASS_RANGE, unit="kg"),
+            "rigging_length": real("rigging_length", self.rigging_length, *LENGTH_RANGE, unit="m"),
+            "trolley_travel": real(
+                "trolley_travel", self.trolley_travel, 0.0, MAX_POSITION, low_open=True, unit="m"
+            ),
+            "cable_length_limits": interval(
+                "cable_length_limits",
+                self.cable_length_limits,
+                *LENGTH_RANGE,
+                strict=True,
+                unit="m",
+            ),
+            "rail_limits": interval(
+                "rail_limits", self.rail_limits, -MAX_POSITION, MAX_POSITION, strict=True, unit="m"
+            ),
+            "two_drives": flag("two_drives", self.two_drives),
+            "hoist": flag("hoist", self.hoist),
+            "double_pendulum": flag("double_pendulum", self.double_pendulum),
+        }
+        for name, value in values.items():
+            object.__setattr__(self, name, value)
+        lo, hi = self.cable_length_limits
         if self.hoist and not lo <= self.cable_length <= hi:
             raise ValueError(
                 f"cable_length {self.cable_length!r} must lie within cable_length_limits "
                 f"{self.cable_length_limits!r}"
             )
-        rlo, rhi = (float(v) for v in self.rail_limits)
-        if not (rlo < rhi and math.isfinite(rlo) and math.isfinite(rhi)):
-            raise ValueError(f"rail_limits must satisfy low < high, got {self.rail_limits!r}")
         for name in ("trolley", "bridge", "hoist_drive"):
             if not isinstance(getattr(self, name), DriveSpec):
                 raise TypeError(f"{name} must be a DriveSpec, got {getattr(self, name)!r}")
@@ -341,12 +363,12 @@ class PlanarCraneModel:
         self.space.gravity = (0.0, -cfg.gravity)
 
         n = 2 if cfg.double_pendulum else 1
-        state = [0.0] * (2 * n) if swing is None else [float(v) for v in swing]
-        if len(state) != 2 * n or not all(math.isfinite(v) for v in state):
-            raise ValueError(f"swing must hold {2 * n} finite values, got {swing!r}")
+        state = [0.0] * (2 * n) if swing is None else real_sequence("swing", swing, 2 * n)
         angles, rates = state[:n], state[n:]
         if any(abs(a) >= 0.5 * math.pi for a in angles):
             raise ValueError(f"swing angles must lie within (-90, 90) degrees, got {angles!r}")
+        if any(abs(w) > MAX_RATE for w in rates):
+            raise ValueError(f"swing rates must lie within ±{MAX_RATE:g} rad/s, got {rates!r}")
         lengths = [cfg.cable_length, cfg.rigging_length][:n]
         masses = [cfg.hook_mass, cfg.payload_mass] if n == 2 else [cfg.payload_mass]
         px = py = vx = vy = 0.0

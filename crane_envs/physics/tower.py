@@ -72,6 +72,16 @@ import pymunk
 from pymunk._chipmunk import lib as _cp
 
 from crane_envs.modal import ModalModel
+from crane_envs.physics.checks import (
+    LENGTH_RANGE,
+    MASS_RANGE,
+    MAX_POSITION,
+    MAX_RATE,
+    PHYSICS_DT_RANGE,
+    interval,
+    real,
+    real_sequence,
+)
 from crane_envs.physics.drives import Drive, DriveSpec
 from crane_envs.physics.planar import GRAVITY
 
@@ -89,17 +99,7 @@ _space_step = _cp.cpSpaceStep
 MAX_SWING = math.radians(85.0)
 """Largest swing angle from the vertical the model integrates (rad)."""
 _SIN_MAX = math.sin(MAX_SWING)
-
-
-def _positive(name: str, value: float) -> None:
-    if not (math.isfinite(value) and value > 0):
-        raise ValueError(f"{name} must be finite and > 0, got {value!r}")
-
-
-def _interval(name: str, value: tuple[float, float]) -> None:
-    lo, hi = value
-    if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
-        raise ValueError(f"{name} must be (low, high) with low < high, got {value!r}")
+_COS_MAX = math.cos(MAX_SWING)
 
 
 @dataclass(frozen=True)
@@ -150,30 +150,47 @@ class TowerCraneConfig:
     gravity: float = GRAVITY
 
     def __post_init__(self) -> None:
-        """Check every parameter; errors name the argument."""
-        for name in ("cable_length", "payload_mass", "trolley_radius", "physics_dt", "gravity"):
-            _positive(name, float(getattr(self, name)))
-        z = float(self.damping_ratio)
-        if not (math.isfinite(z) and 0.0 <= z < 1.0):
-            raise ValueError(f"damping_ratio must lie in [0, 1), got {self.damping_ratio!r}")
-        if not math.isfinite(self.slew_angle):
-            raise ValueError(f"slew_angle must be finite, got {self.slew_angle!r}")
-        for name in ("radius_limits", "cable_length_limits", "workspace"):
-            _interval(name, getattr(self, name))
+        """Check every parameter (errors name the argument); store floats.
+
+        Lengths lie in :data:`~crane_envs.physics.checks.LENGTH_RANGE`, the
+        mass in :data:`~crane_envs.physics.checks.MASS_RANGE`, ``physics_dt``
+        in :data:`~crane_envs.physics.checks.PHYSICS_DT_RANGE` and the
+        workspace within ``±``:data:`~crane_envs.physics.checks.MAX_POSITION`.
+        """
+        values: dict[str, object] = {
+            "cable_length": real("cable_length", self.cable_length, *LENGTH_RANGE, unit="m"),
+            "payload_mass": real("payload_mass", self.payload_mass, *MASS_RANGE, unit="kg"),
+            "damping_ratio": real("damping_ratio", self.damping_ratio, 0.0, 1.0, high_open=True),
+            "trolley_radius": real("trolley_radius", self.trolley_radius, *LENGTH_RANGE, unit="m"),
+            "slew_angle": real("slew_angle", self.slew_angle, unit="rad"),
+            "physics_dt": real("physics_dt", self.physics_dt, *PHYSICS_DT_RANGE, unit="s"),
+            "gravity": real("gravity", self.gravity, 0.0, 1e3, low_open=True, unit="m/s^2"),
+            "radius_limits": interval(
+                "radius_limits", self.radius_limits, 0.0, LENGTH_RANGE[1], strict=True, unit="m"
+            ),
+            "cable_length_limits": interval(
+                "cable_length_limits",
+                self.cable_length_limits,
+                *LENGTH_RANGE,
+                strict=True,
+                unit="m",
+            ),
+            "workspace": interval(
+                "workspace", self.workspace, -MAX_POSITION, MAX_POSITION, strict=True, unit="m"
+            ),
+        }
+        for name, value in values.items():
+            object.__setattr__(self, name, value)
         if not self.radius_limits[0] <= self.trolley_radius <= self.radius_limits[1]:
             raise ValueError(
                 f"trolley_radius {self.trolley_radius!r} must lie within radius_limits "
                 f"{self.radius_limits!r}"
             )
-        if self.radius_limits[0] < 0:
-            raise ValueError(f"radius_limits must be >= 0, got {self.radius_limits!r}")
         if not self.cable_length_limits[0] <= self.cable_length <= self.cable_length_limits[1]:
             raise ValueError(
                 f"cable_length {self.cable_length!r} must lie within cable_length_limits "
                 f"{self.cable_length_limits!r}"
             )
-        if self.cable_length_limits[0] <= 0:
-            raise ValueError(f"cable_length_limits must be > 0, got {self.cable_length_limits!r}")
         for name in ("base", "slew", "trolley", "hoist"):
             if not isinstance(getattr(self, name), DriveSpec):
                 raise TypeError(f"{name} must be a DriveSpec, got {getattr(self, name)!r}")
@@ -248,9 +265,9 @@ class TowerCraneModel:
         # the relative state and suspension point, cached from the end of a step
         self._relative: tuple[float, ...] | None = None
         self._suspension: tuple[float, float] | None = None
-        state = [0.0] * 4 if swing is None else [float(v) for v in swing]
-        if len(state) != 4 or not all(math.isfinite(v) for v in state):
-            raise ValueError(f"swing must hold 4 finite values, got {swing!r}")
+        state = [0.0] * 4 if swing is None else real_sequence("swing", swing, 4)
+        if any(abs(v) > MAX_RATE for v in state[2:]):
+            raise ValueError(f"swing velocities must lie within ±{MAX_RATE:g} m/s, got {swing!r}")
         if math.hypot(state[0], state[1]) >= cfg.cable_length * math.sin(MAX_SWING):
             raise ValueError(f"swing offset must be within the cable's reach, got {swing!r}")
         self.space = pymunk.Space()
