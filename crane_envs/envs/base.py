@@ -9,7 +9,8 @@ truncation -> info. Each crane family says only what differs.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
+import numbers
+from collections.abc import Iterable, Mapping, Sequence
 from typing import Any, ClassVar, Protocol
 
 import gymnasium as gym
@@ -18,6 +19,13 @@ from gymnasium import spaces
 
 from crane_envs.metrics import EpisodeRecorder
 from crane_envs.modal import ModalModel
+from crane_envs.physics.checks import (
+    MAX_CONTROL_DT,
+    MAX_SUBSTEPS,
+    MAX_WEIGHT,
+    PHYSICS_DT_RANGE,
+    real,
+)
 from crane_envs.physics.drives import Drive, DriveSpec
 
 __all__ = ["CraneEnv", "PulseReference", "RawReference"]
@@ -113,35 +121,36 @@ class CraneEnv(gym.Env):
         render_mode: str | None,
     ) -> None:
         super().__init__()
-        for name, value in (
-            ("physics_dt", physics_dt),
-            ("control_dt", control_dt),
-            ("episode_duration", episode_duration),
-            ("settle_tolerance", settle_tolerance),
-        ):
-            if not (math.isfinite(value) and value > 0):
-                raise ValueError(f"{name} must be finite and > 0, got {value!r}")
+        physics_dt = real("physics_dt", physics_dt, *PHYSICS_DT_RANGE, unit="s")
+        control_dt = real("control_dt", control_dt, 0.0, MAX_CONTROL_DT, low_open=True, unit="s")
+        episode_duration = real("episode_duration", episode_duration, 0.0, low_open=True, unit="s")
+        settle_tolerance = real("settle_tolerance", settle_tolerance, 0.0, low_open=True)
         n_sub = control_dt / physics_dt
         if abs(n_sub - round(n_sub)) > 1e-9 or round(n_sub) < 1:
             raise ValueError(
                 f"control_dt ({control_dt!r} s) must be a whole multiple of physics_dt "
                 f"({physics_dt!r} s)"
             )
-        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+        if round(n_sub) > MAX_SUBSTEPS:
             raise ValueError(
-                f"render_mode must be one of {self.metadata['render_modes']} or None, "
-                f"got {render_mode!r}"
+                f"control_dt ({control_dt!r} s) must be at most {MAX_SUBSTEPS} physics_dt "
+                f"({physics_dt!r} s) long"
             )
+        modes = self.metadata["render_modes"]
+        if render_mode is not None and not (isinstance(render_mode, str) and render_mode in modes):
+            raise ValueError(f"render_mode must be one of {modes} or None, got {render_mode!r}")
         self.input_names = tuple(input_names)
         if isinstance(actuated, str):
             actuated = (actuated,)
+        choice = (
+            f"actuated must be a non-empty list of distinct inputs from {list(self.input_names)}"
+        )
+        if isinstance(actuated, Mapping) or not isinstance(actuated, Iterable):
+            raise ValueError(f"{choice}, got {actuated!r}")
         act = tuple(actuated)
-        unknown = [a for a in act if a not in self.input_names]
+        unknown = [a for a in act if not (isinstance(a, str) and a in self.input_names)]
         if not act or unknown or len(set(act)) != len(act):
-            raise ValueError(
-                f"actuated must be a non-empty list of distinct inputs from "
-                f"{list(self.input_names)}, got {list(act)}"
-            )
+            raise ValueError(f"{choice}, got {list(act)}")
         self.actuated = act
         self._act_index = [self.input_names.index(a) for a in act]
         self.drive_specs: dict[str, DriveSpec] = {n: drive_specs[n] for n in self.input_names}
@@ -149,15 +158,18 @@ class CraneEnv(gym.Env):
         self._max_speed = [float(drive_specs[n].max_speed) for n in self.input_names]
         weights = dict(self.DEFAULT_REWARD_WEIGHTS)
         if reward_weights is not None:
-            bad = set(reward_weights) - set(weights)
+            if not isinstance(reward_weights, Mapping):
+                raise ValueError(
+                    f"reward_weights must be a mapping of term names to weights, "
+                    f"got {reward_weights!r}"
+                )
+            bad = [k for k in reward_weights if k not in weights]
             if bad:
                 raise ValueError(
-                    f"reward_weights has unknown terms {sorted(bad)}; known: {sorted(weights)}"
+                    f"reward_weights has unknown terms {bad!r}; known: {sorted(weights)}"
                 )
             for k, v in reward_weights.items():
-                if not (math.isfinite(v) and v >= 0):
-                    raise ValueError(f"reward_weights[{k!r}] must be finite and >= 0, got {v!r}")
-                weights[k] = float(v)
+                weights[k] = real(f"reward_weights[{k!r}]", v, 0.0, MAX_WEIGHT)
         self.reward_weights = weights
         self._weights = (weights["swing"], weights["position"], weights["effort"])
         self.physics_dt = float(physics_dt)

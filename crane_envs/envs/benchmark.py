@@ -16,7 +16,7 @@ import gymnasium as gym
 import numpy as np
 
 from crane_envs.envs.base import CraneEnv, PulseReference
-from crane_envs.envs.planar import _range
+from crane_envs.envs.planar import _option, _range
 from crane_envs.modal import ModalModel
 from crane_envs.physics.benchmark import (
     BEAM_INPUTS,
@@ -28,7 +28,8 @@ from crane_envs.physics.benchmark import (
     TwoMassModel,
     force_input_spec,
 )
-from crane_envs.physics.drives import DriveSpec
+from crane_envs.physics.checks import MAX_POSITION, SPEED_RANGE, interval, real
+from crane_envs.physics.drives import drive_spec
 
 __all__ = ["BangCoastBangReference", "BeamSpringMassEnv", "TwoMassSpringDamperEnv"]
 
@@ -209,8 +210,10 @@ class TwoMassSpringDamperEnv(_LineEnv):
 
     ``Box(-1, 1, (len(actuated),), float32)``: each actuated input's force as
     a fraction of ``max_force``. Actions outside [-1, 1] are clipped (counted
-    in ``episode_metrics["clipped_steps"]``); a non-finite action raises
-    ``ValueError`` and leaves the state unchanged.
+    in ``episode_metrics["clipped_steps"]``); a non-finite action, or one
+    that is not an array (or list) of real numbers of shape
+    ``(len(actuated),)``, raises ``ValueError`` and leaves the state
+    unchanged.
 
     ## Observation Space
 
@@ -268,26 +271,35 @@ class TwoMassSpringDamperEnv(_LineEnv):
 
     ## Arguments
 
-    | argument | default | meaning |
-    |---|---|---|
-    | ``mass1``, ``mass2`` | 1.0, 1.0 | kg |
-    | ``stiffness`` | :math:`2\pi^2` = 19.74 | N/m (the mode at 1 Hz) |
-    | ``damping`` | 0.0 | N s/m, below critical |
-    | ``rest_length`` | 1.0 | m |
-    | ``u2_on`` | ``"M1"`` | the mass ``u2`` pushes: ``"M1"`` or ``"M2"`` |
-    | ``actuated`` | ``("u2",)`` | inputs the policy drives |
-    | ``max_force`` | 2.0 | force limit of each input, N |
-    | ``max_speed`` | 0.5 | top speed of the raw move, m/s (bang of M v / F = 0.5 s) |
-    | ``move_distance`` | (0.5, 1.5) | m |
-    | ``track_limits`` | (-5, 5) | m |
-    | ``physics_dt``, ``control_dt`` | 0.001 s, 0.01 s | substep, control step |
-    | ``episode_duration`` | 10.0 | s |
-    | ``settle_tolerance`` | 0.001 | settling threshold, m |
-    | ``reward_weights`` | see Rewards | |
-    | ``render_mode`` | None | ``"rgb_array"`` (numpy, no pygame) |
+    | argument | default | range | meaning |
+    |---|---|---|---|
+    | ``mass1``, ``mass2`` | 1.0, 1.0 | [0.001, 1e6] | kg |
+    | ``stiffness`` | :math:`2\pi^2` = 19.74 | [0.001, 1e9] | N/m (the mode at 1 Hz) |
+    | ``damping`` | 0.0 | >= 0, below critical | N s/m |
+    | ``rest_length`` | 1.0 | [0.001, 1000] | m |
+    | ``u2_on`` | ``"M1"`` | ``"M1"`` or ``"M2"`` | the mass ``u2`` pushes |
+    | ``actuated`` | ``("u2",)`` | input names | inputs the policy drives |
+    | ``max_force`` | 2.0 | [0.001, 1e9] | force limit of each input, N |
+    | ``max_speed`` | 0.5 | [0.001, 100] | raw move's top speed, m/s (bang M v / F = 0.5 s) |
+    | ``move_distance`` | (0.5, 1.5) | 0 <= low <= high <= 1e4 | m |
+    | ``track_limits`` | (-5, 5) | within ±1e4, low < high | m |
+    | ``physics_dt``, ``control_dt`` | 0.001 s, 0.01 s | dt | substep, control step |
+    | ``episode_duration`` | 10.0 | > 0, finite | s |
+    | ``settle_tolerance`` | 0.001 | > 0, finite | settling threshold, m |
+    | ``reward_weights`` | see Rewards | each in [0, 1e6] | |
+    | ``render_mode`` | None | | ``"rgb_array"`` (numpy, no pygame) |
 
-    Invalid values raise ``ValueError`` naming the argument; an unknown
-    keyword raises ``TypeError``.
+    Drive: top speeds in [0.001, 100] (m/s or rad/s), acceleration limits in
+    [0.001, 1e4] (m/s^2 or rad/s^2) or inf. Dt: ``physics_dt`` in [1e-6, 0.1]
+    s, ``control_dt`` in (0, 10] s, a whole multiple of ``physics_dt``, at
+    most 10000 substeps, and ``physics_dt`` must resolve the mode:
+    ``natural_frequency * physics_dt <= 1`` (the leapfrog scheme is unstable
+    beyond 2). Numbers are ``int`` or ``float`` (numpy ones too). Invalid
+    values (of the wrong type, or outside the ranges) raise ``ValueError``
+    naming the argument; an unknown keyword raises ``TypeError``. ``reset``
+    options: ``distance`` keeping the masses on the track, ``deflection`` two
+    finite numbers with :math:`|q| <` ``rest_length`` and :math:`|\dot q| \le`
+    1000 m/s.
 
     ## Version History
 
@@ -334,11 +346,9 @@ class TwoMassSpringDamperEnv(_LineEnv):
             u2_on=u2_on,
             max_force=max_force,
             physics_dt=physics_dt,
-            track_limits=tuple(track_limits),  # type: ignore[arg-type]
+            track_limits=track_limits,  # type: ignore[arg-type]
         )
-        if not (math.isfinite(max_speed) and max_speed > 0):
-            raise ValueError(f"max_speed must be finite and > 0, got {max_speed!r}")
-        self.max_speed = float(max_speed)
+        self.max_speed = real("max_speed", max_speed, *SPEED_RANGE, unit="m/s")
         self.move_distance = _range("move_distance", move_distance)
         lo, hi = self.config.track_limits
         # a mass can be (1 + 0.9) L0 from the centre of mass before the spring limit
@@ -385,10 +395,10 @@ class TwoMassSpringDamperEnv(_LineEnv):
         cfg = self.config
         rng = self.np_random
         if "distance" in options:
-            d = float(options["distance"])
+            d = _option("distance", options["distance"], "m")
             lo, hi = cfg.track_limits
             reach = 0.5 * abs(d) + (1.0 + _SPRING_LIMIT) * cfg.rest_length
-            if not (math.isfinite(d) and lo < -reach and reach < hi):
+            if not (lo < -reach and reach < hi):
                 raise ValueError(f"options['distance'] must fit within track_limits, got {d!r}")
         else:
             d = float(rng.uniform(*self.move_distance)) * (1.0 if rng.random() < 0.5 else -1.0)
@@ -504,8 +514,9 @@ class BeamSpringMassEnv(_LineEnv):
     ``Box(-1, 1, (len(actuated),), float32)``: velocity commands as fractions
     of each drive's top speed (``x1`` m/s, ``theta`` rad/s), in ``actuated``
     order. Actions outside [-1, 1] are clipped (counted in
-    ``episode_metrics["clipped_steps"]``); a non-finite action raises
-    ``ValueError`` and leaves the state unchanged.
+    ``episode_metrics["clipped_steps"]``); a non-finite action, or one that
+    is not an array (or list) of real numbers of shape ``(len(actuated),)``,
+    raises ``ValueError`` and leaves the state unchanged.
 
     ## Observation Space
 
@@ -552,29 +563,36 @@ class BeamSpringMassEnv(_LineEnv):
 
     ## Arguments
 
-    | argument | default | meaning |
-    |---|---|---|
-    | ``beam_length`` | 2.0 | L, m |
-    | ``mass`` | 1.0 | kg |
-    | ``stiffness`` | :math:`4\pi^2` = 39.48 | N/m (1 Hz) |
-    | ``damping`` | 0.0 | N s/m, below critical |
-    | ``rest_length`` | 1.0 | m |
-    | ``actuated`` | ``("theta",)`` | inputs the policy drives |
-    | ``max_speed``, ``max_acceleration`` | 0.5 m/s, 2.0 m/s^2 | ``x1`` drive |
-    | ``theta_max_speed``, ``theta_max_acceleration`` | 0.5 rad/s, 2.0 rad/s^2 | ``theta`` drive |
-    | ``drive_time_constant`` | 0.0 s | first-order lag of both drives |
-    | ``ideal_drive`` | False | velocities follow the commands at once |
-    | ``theta_limits`` | (-pi/2, pi/2) | rad |
-    | ``move_distance`` | (0.2, 1.0) | m |
-    | ``rail_limits`` | (-5, 5) | m |
-    | ``physics_dt``, ``control_dt`` | 0.001 s, 0.01 s | substep, control step |
-    | ``episode_duration`` | 10.0 | s |
-    | ``settle_tolerance`` | 0.001 | m |
-    | ``reward_weights`` | see Rewards | |
-    | ``render_mode`` | None | ``"rgb_array"`` (numpy, no pygame) |
+    | argument | default | range | meaning |
+    |---|---|---|---|
+    | ``beam_length`` | 2.0 | [0.001, 1000] | L, m |
+    | ``mass`` | 1.0 | [0.001, 1e6] | kg |
+    | ``stiffness`` | :math:`4\pi^2` = 39.48 | [0.001, 1e9] | N/m (1 Hz) |
+    | ``damping`` | 0.0 | >= 0, below critical | N s/m |
+    | ``rest_length`` | 1.0 | [0.001, 1000] | m |
+    | ``actuated`` | ``("theta",)`` | input names | inputs the policy drives |
+    | ``max_speed``, ``max_acceleration`` | 0.5 m/s, 2.0 m/s^2 | drive | ``x1`` drive |
+    | ``theta_max_speed``, ``theta_max_acceleration`` | 0.5 rad/s, 2.0 rad/s^2 | drive | ``theta`` |
+    | ``drive_time_constant`` | 0.0 s | >= 0, finite | first-order lag of both drives |
+    | ``ideal_drive`` | False | bool | velocities follow the commands at once |
+    | ``theta_limits`` | (-pi/2, pi/2) | within [-pi/2, pi/2], around 0 | rad |
+    | ``move_distance`` | (0.2, 1.0) | 0 <= low <= high <= 1e4 | m |
+    | ``rail_limits`` | (-5, 5) | within ±1e4, low < high | m |
+    | ``physics_dt``, ``control_dt`` | 0.001 s, 0.01 s | dt | substep, control step |
+    | ``episode_duration`` | 10.0 | > 0, finite | s |
+    | ``settle_tolerance`` | 0.001 | > 0, finite | m |
+    | ``reward_weights`` | see Rewards | each in [0, 1e6] | |
+    | ``render_mode`` | None | | ``"rgb_array"`` (numpy, no pygame) |
 
-    Invalid values raise ``ValueError`` naming the argument; an unknown
-    keyword raises ``TypeError``.
+    Drive: top speeds in [0.001, 100] (m/s or rad/s), acceleration limits in
+    [0.001, 1e4] (m/s^2 or rad/s^2) or inf. Dt: ``physics_dt`` in [1e-6, 0.1]
+    s, ``control_dt`` in (0, 10] s, a whole multiple of ``physics_dt``, at
+    most 10000 substeps, and ``physics_dt`` must resolve the mode:
+    ``natural_frequency * physics_dt <= 1``. Numbers are ``int`` or ``float``
+    (numpy ones too), flags ``bool``. Invalid values (of the wrong type, or
+    outside the ranges) raise ``ValueError`` naming the argument; an unknown
+    keyword raises ``TypeError``. ``reset`` options as for
+    ``TwoMassSpringDamper-v0`` (``distance`` within the rail).
 
     ## Version History
 
@@ -616,7 +634,7 @@ class BeamSpringMassEnv(_LineEnv):
         reward_weights: Mapping[str, float] | None = None,
         render_mode: str | None = None,
     ) -> None:
-        tau, ideal = drive_time_constant, bool(ideal_drive)
+        tau, ideal = ("drive_time_constant", drive_time_constant), ("ideal_drive", ideal_drive)
         self.config = BeamSpringMassConfig(
             beam_length=beam_length,
             mass=mass,
@@ -624,17 +642,22 @@ class BeamSpringMassEnv(_LineEnv):
             damping=damping,
             rest_length=rest_length,
             physics_dt=physics_dt,
-            x1=DriveSpec(max_speed, max_acceleration, tau, ideal),
-            theta=DriveSpec(theta_max_speed, theta_max_acceleration, tau, ideal),
-            theta_limits=tuple(theta_limits),  # type: ignore[arg-type]
+            x1=drive_spec(
+                ("max_speed", max_speed), ("max_acceleration", max_acceleration), tau, ideal
+            ),
+            theta=drive_spec(
+                ("theta_max_speed", theta_max_speed),
+                ("theta_max_acceleration", theta_max_acceleration),
+                tau,
+                ideal,
+                "rad",
+            ),
+            theta_limits=theta_limits,  # type: ignore[arg-type]
         )
         self.move_distance = _range("move_distance", move_distance)
-        try:
-            rlo, rhi = (float(v) for v in rail_limits)
-        except (TypeError, ValueError):
-            raise ValueError(f"rail_limits must be (low, high), got {rail_limits!r}") from None
-        if not (math.isfinite(rlo) and math.isfinite(rhi) and rlo < rhi):
-            raise ValueError(f"rail_limits must satisfy low < high, got {rail_limits!r}")
+        rlo, rhi = interval(
+            "rail_limits", rail_limits, -MAX_POSITION, MAX_POSITION, strict=True, unit="m"
+        )
         half = 0.5 * self.move_distance[1]
         if not (rlo < -half and half < rhi):
             raise ValueError(
@@ -674,8 +697,8 @@ class BeamSpringMassEnv(_LineEnv):
         rng = self.np_random
         rlo, rhi = self.rail_limits
         if "distance" in options:
-            d = float(options["distance"])
-            if not (math.isfinite(d) and rlo < -0.5 * abs(d) and 0.5 * abs(d) < rhi):
+            d = _option("distance", options["distance"], "m")
+            if not (rlo < -0.5 * abs(d) and 0.5 * abs(d) < rhi):
                 raise ValueError(f"options['distance'] must fit within rail_limits, got {d!r}")
         else:
             d = float(rng.uniform(*self.move_distance)) * (1.0 if rng.random() < 0.5 else -1.0)

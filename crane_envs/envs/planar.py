@@ -11,17 +11,23 @@ import numpy as np
 from crane_envs.envs.base import CraneEnv, PulseReference
 from crane_envs.metrics import swing_amplitude_scalar
 from crane_envs.modal import ModalModel
-from crane_envs.physics.drives import DriveSpec
+from crane_envs.physics.checks import MAX_POSITION, interval, real
+from crane_envs.physics.drives import drive_spec
 from crane_envs.physics.planar import PlanarCraneConfig, PlanarCraneModel
 
 __all__ = ["PlanarCraneEnv"]
 
 
-def _range(name: str, value: Sequence[float], lower: float = 0.0) -> tuple[float, float]:
-    lo, hi = (float(v) for v in value)
-    if not (math.isfinite(lo) and math.isfinite(hi) and lower <= lo <= hi):
-        raise ValueError(f"{name} must be (low, high) with {lower} <= low <= high, got {value!r}")
-    return lo, hi
+def _range(
+    name: str, value: Sequence[float], lower: float = 0.0, upper: float = MAX_POSITION
+) -> tuple[float, float]:
+    """Check a ``(low, high)`` range of move distances, ``lower <= low <= high <= upper``."""
+    return interval(name, value, lower, upper)
+
+
+def _option(name: str, value: Any, unit: str) -> float:
+    """Check a scalar reset option: a finite real number within ±``MAX_POSITION``."""
+    return real(f"options[{name!r}]", value, -MAX_POSITION, MAX_POSITION, unit=unit)
 
 
 class PlanarCraneEnv(CraneEnv):
@@ -54,7 +60,9 @@ class PlanarCraneEnv(CraneEnv):
     ``actuated`` order, the velocity command as a fraction of that drive's
     ``max_speed`` (travel m/s, hoist m/s, positive pays out). Actions outside
     [-1, 1] are clipped (and counted in ``episode_metrics["clipped_steps"]``);
-    a non-finite action raises ``ValueError`` and leaves the state unchanged.
+    a non-finite action, or one that is not an array (or list) of real
+    numbers of shape ``(len(actuated),)``, raises ``ValueError`` and leaves
+    the state unchanged.
 
     ## Observation Space
 
@@ -121,30 +129,38 @@ class PlanarCraneEnv(CraneEnv):
 
     ## Arguments
 
-    | argument | default | meaning |
-    |---|---|---|
-    | ``cable_length`` | 1.0 | cable length, m (to the hook with ``double_pendulum``) |
-    | ``payload_mass`` | 1.0 | payload mass, kg |
-    | ``damping_ratio`` | 0.0 | swing damping ratio, [0, 1) |
-    | ``actuated`` | ``("trolley",)`` | inputs the policy drives |
-    | ``hoist`` / ``double_pendulum`` / ``two_drives`` | False | model options |
-    | ``hook_mass``, ``rigging_length`` | 0.2 kg, 0.3 m | double pendulum |
-    | ``max_speed``, ``max_acceleration`` | 0.5 m/s, 1.0 m/s^2 | travel drives |
-    | ``drive_time_constant`` | 0.0 s | first-order lag of travel drives |
-    | ``ideal_drive`` | False | velocity follows the command at once |
-    | ``hoist_max_speed``, ``hoist_max_acceleration`` | 0.2 m/s, 0.5 m/s^2 | hoist |
-    | ``cable_length_limits`` | (0.3, 3.0) m | hoist range |
-    | ``move_distance`` | (0.5, 2.0) m | travel distance range |
-    | ``hoist_distance`` | (0.0, 0.5) m | hoist distance range |
-    | ``rail_limits`` | (-3.0, 3.0) m | suspension point range |
-    | ``physics_dt``, ``control_dt`` | 0.002 s, 0.02 s | substep, control step |
-    | ``episode_duration`` | 20.0 s | time limit |
-    | ``settle_tolerance`` | 0.5 deg (in rad) | settling threshold |
-    | ``reward_weights`` | see Rewards | reward term weights |
-    | ``render_mode`` | None | ``"human"`` or ``"rgb_array"`` |
+    | argument | default | range | meaning |
+    |---|---|---|---|
+    | ``cable_length`` | 1.0 | [0.001, 1000] | m (to the hook with ``double_pendulum``) |
+    | ``payload_mass`` | 1.0 | [0.001, 1e6] | payload mass, kg |
+    | ``damping_ratio`` | 0.0 | [0, 1) | swing damping ratio |
+    | ``actuated`` | ``("trolley",)`` | input names | inputs the policy drives |
+    | ``hoist`` / ``double_pendulum`` / ``two_drives`` | False | bool | model options |
+    | ``hook_mass``, ``rigging_length`` | 0.2 kg, 0.3 m | as the payload, cable | double pendulum |
+    | ``max_speed``, ``max_acceleration`` | 0.5 m/s, 1.0 m/s^2 | drive | travel drives |
+    | ``drive_time_constant`` | 0.0 s | >= 0, finite | first-order lag of travel drives |
+    | ``ideal_drive`` | False | bool | velocity follows the command at once |
+    | ``hoist_max_speed``, ``hoist_max_acceleration`` | 0.2 m/s, 0.5 m/s^2 | drive | hoist |
+    | ``cable_length_limits`` | (0.3, 3.0) m | within [0.001, 1000], low < high | hoist range |
+    | ``move_distance`` | (0.5, 2.0) m | 0 <= low <= high <= 1e4 | travel distance range |
+    | ``hoist_distance`` | (0.0, 0.5) m | 0 <= low <= high <= 1e4 | hoist distance range |
+    | ``rail_limits`` | (-3.0, 3.0) m | within ±1e4, low < high | suspension point range |
+    | ``physics_dt``, ``control_dt`` | 0.002 s, 0.02 s | dt | substep, control step |
+    | ``episode_duration`` | 20.0 s | > 0, finite | time limit |
+    | ``settle_tolerance`` | 0.5 deg (in rad) | > 0, finite | settling threshold |
+    | ``reward_weights`` | see Rewards | each in [0, 1e6] | reward term weights |
+    | ``render_mode`` | None | | ``"human"`` or ``"rgb_array"`` |
 
-    Invalid values raise ``ValueError`` naming the argument; an unknown
-    keyword raises ``TypeError``.
+    Drive: top speeds in [0.001, 100] (m/s or rad/s), acceleration limits in
+    [0.001, 1e4] (m/s^2 or rad/s^2) or inf. Dt: ``physics_dt`` in [1e-6, 0.1]
+    s, ``control_dt`` in (0, 10] s, a whole multiple of ``physics_dt``, at
+    most 10000 substeps. Numbers are ``int`` or ``float`` (numpy ones too),
+    flags ``bool``. Invalid values (of the wrong type, or outside the ranges)
+    raise ``ValueError`` naming the argument; an unknown keyword raises
+    ``TypeError``. ``reset`` options: ``distance`` within the rail,
+    ``hoist_distance`` keeping the cable within its limits, ``swing`` a
+    sequence of finite numbers with angles within ±90 degrees and rates within
+    ±1000 rad/s.
 
     ## Version History
 
@@ -192,23 +208,34 @@ class PlanarCraneEnv(CraneEnv):
         reward_weights: Mapping[str, float] | None = None,
         render_mode: str | None = None,
     ) -> None:
-        travel = DriveSpec(max_speed, max_acceleration, drive_time_constant, ideal_drive)
-        hoist_spec = DriveSpec(hoist_max_speed, hoist_max_acceleration, 0.0, ideal_drive)
+        ideal = ("ideal_drive", ideal_drive)
+        travel = drive_spec(
+            ("max_speed", max_speed),
+            ("max_acceleration", max_acceleration),
+            ("drive_time_constant", drive_time_constant),
+            ideal,
+        )
+        hoist_spec = drive_spec(
+            ("hoist_max_speed", hoist_max_speed),
+            ("hoist_max_acceleration", hoist_max_acceleration),
+            ("drive_time_constant", 0.0),
+            ideal,
+        )
         self.config = PlanarCraneConfig(
             cable_length=cable_length,
             payload_mass=payload_mass,
             damping_ratio=damping_ratio,
             physics_dt=physics_dt,
             trolley=travel,
-            two_drives=bool(two_drives),
+            two_drives=two_drives,
             bridge=travel,
-            hoist=bool(hoist),
+            hoist=hoist,
             hoist_drive=hoist_spec,
-            cable_length_limits=tuple(cable_length_limits),  # type: ignore[arg-type]
-            double_pendulum=bool(double_pendulum),
+            cable_length_limits=cable_length_limits,  # type: ignore[arg-type]
+            double_pendulum=double_pendulum,
             hook_mass=hook_mass,
             rigging_length=rigging_length,
-            rail_limits=tuple(rail_limits),  # type: ignore[arg-type]
+            rail_limits=rail_limits,  # type: ignore[arg-type]
         )
         self.move_distance = _range("move_distance", move_distance)
         self.hoist_distance = _range("hoist_distance", hoist_distance)
@@ -254,9 +281,9 @@ class PlanarCraneEnv(CraneEnv):
         cfg = self.config
         rng = self.np_random
         if "distance" in options:
-            d = float(options["distance"])
+            d = _option("distance", options["distance"], "m")
             half = 0.5 * abs(d)
-            if not (math.isfinite(d) and cfg.rail_limits[0] < -half and half < cfg.rail_limits[1]):
+            if not (cfg.rail_limits[0] < -half and half < cfg.rail_limits[1]):
                 raise ValueError(f"options['distance'] must fit within rail_limits, got {d!r}")
         else:
             d = float(rng.uniform(*self.move_distance)) * (1.0 if rng.random() < 0.5 else -1.0)
@@ -264,8 +291,8 @@ class PlanarCraneEnv(CraneEnv):
         if cfg.hoist:
             lo, hi = cfg.cable_length_limits
             if "hoist_distance" in options:
-                dh = float(options["hoist_distance"])
-                if not (math.isfinite(dh) and lo <= cfg.cable_length + dh <= hi):
+                dh = _option("hoist_distance", options["hoist_distance"], "m")
+                if not lo <= cfg.cable_length + dh <= hi:
                     raise ValueError(
                         "options['hoist_distance'] must keep the cable within "
                         f"{cfg.cable_length_limits}, got {dh!r}"

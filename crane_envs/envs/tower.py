@@ -12,10 +12,23 @@ from crane_envs.envs.base import CraneEnv, PulseReference
 from crane_envs.envs.planar import _range
 from crane_envs.metrics import swing_amplitude_scalar
 from crane_envs.modal import ModalModel
-from crane_envs.physics.drives import DriveSpec
+from crane_envs.physics.checks import MAX_POSITION, real
+from crane_envs.physics.drives import drive_spec
 from crane_envs.physics.tower import INPUTS, TowerCraneConfig, TowerCraneModel
 
 __all__ = ["TowerCraneEnv"]
+
+MAX_SLEW = 1e3
+"""Largest slew move (rad), drawn or passed as ``reset(options={"slew_distance": ...})``."""
+
+_OPTION_BOUNDS = {
+    "base_distance": (MAX_POSITION, "m"),
+    "base_direction": (math.inf, "rad"),
+    "slew_distance": (MAX_SLEW, "rad"),
+    "trolley_distance": (MAX_POSITION, "m"),
+    "hoist_distance": (MAX_POSITION, "m"),
+}
+"""Largest magnitude and unit of each scalar reset option."""
 
 
 class TowerCraneEnv(CraneEnv):
@@ -51,8 +64,10 @@ class TowerCraneEnv(CraneEnv):
     ``base_x``, ``base_y`` (m/s, world frame), ``slew`` (rad/s,
     counter-clockwise), ``trolley`` (m/s, outward), ``hoist`` (m/s, paying
     out). Actions outside [-1, 1] are clipped (counted in
-    ``episode_metrics["clipped_steps"]``); a non-finite action raises
-    ``ValueError`` and leaves the state unchanged.
+    ``episode_metrics["clipped_steps"]``); a non-finite action, or one that
+    is not an array (or list) of real numbers of shape
+    ``(len(actuated),)``, raises ``ValueError`` and leaves the state
+    unchanged.
 
     ## Observation Space
 
@@ -98,41 +113,51 @@ class TowerCraneEnv(CraneEnv):
     Truncation after ``episode_duration`` seconds (20 s: 1000 steps of
     20 ms). Termination with ``info["termination_reason"]``: ``"swing_limit"``
     when the cable swings past 85 degrees from the vertical (the model's
-    reach), ``"workspace_end"`` when the base leaves ``workspace``. The last
+    reach; that step reports the swing with the cable held at 85 degrees),
+    ``"workspace_end"`` when the base leaves ``workspace``. The last
     step's ``info["episode_metrics"]`` is as for ``PlanarCrane-v0`` (effort
     sums m/s and rad/s). Every step's info has ``swing_amplitude``,
     ``swing_radial`` and ``swing_tangential`` (rad) and ``reward_terms``.
 
     ## Arguments
 
-    | argument | default | meaning |
-    |---|---|---|
-    | ``cable_length`` | 1.245 | m |
-    | ``payload_mass`` | 1.0 | kg |
-    | ``damping_ratio`` | 0.0 | [0, 1) |
-    | ``trolley_radius`` | 0.8 | initial radius, m |
-    | ``slew_angle`` | 0.0 | initial jib angle from +x, rad |
-    | ``actuated`` | ``("slew",)`` | inputs the policy drives |
-    | ``base_direction`` | ``"perpendicular"`` | or ``"random"`` or an angle (rad) |
-    | ``base_distance`` | (0.5, 1.5) | m |
-    | ``slew_distance``, ``trolley_distance``, ``hoist_distance`` | (0, 0) | rad, m, m |
-    | ``base_max_speed``, ``base_max_acceleration`` | 0.2 m/s, 0.5 m/s^2 | base drives |
-    | ``slew_max_speed``, ``slew_max_acceleration`` | 0.5 rad/s, 1.0 rad/s^2 | slew drive |
-    | ``trolley_max_speed``, ``trolley_max_acceleration`` | 0.3 m/s, 0.6 m/s^2 | trolley |
-    | ``hoist_max_speed``, ``hoist_max_acceleration`` | 0.2 m/s, 0.5 m/s^2 | hoist |
-    | ``ideal_drive`` | False | velocities follow commands at once |
-    | ``drive_time_constant`` | 0.0 s | first-order lag of every drive |
-    | ``radius_limits`` | (0.2, 1.5) m | trolley travel |
-    | ``cable_length_limits`` | (0.3, 2.5) m | hoist range |
-    | ``workspace`` | (-3, 3) m | base range in x and y |
-    | ``physics_dt``, ``control_dt`` | 0.02 s, 0.02 s | substep, control step (see below) |
-    | ``episode_duration`` | 20.0 s | time limit |
-    | ``settle_tolerance`` | 0.5 deg (rad) | settling threshold |
-    | ``reward_weights`` | see Rewards | |
-    | ``render_mode`` | None | ``"human"`` or ``"rgb_array"`` |
+    | argument | default | range | meaning |
+    |---|---|---|---|
+    | ``cable_length`` | 1.245 | [0.001, 1000] | m |
+    | ``payload_mass`` | 1.0 | [0.001, 1e6] | kg |
+    | ``damping_ratio`` | 0.0 | [0, 1) | |
+    | ``trolley_radius`` | 0.8 | [0.001, 1000] | initial radius, m |
+    | ``slew_angle`` | 0.0 | finite | initial jib angle from +x, rad |
+    | ``actuated`` | ``("slew",)`` | input names | inputs the policy drives |
+    | ``base_direction`` | ``"perpendicular"`` | or ``"random"`` or a finite angle (rad) | |
+    | ``base_distance`` | (0.5, 1.5) | 0 <= low <= high <= 1e4 | m |
+    | ``slew_distance`` | (0, 0) | 0 <= low <= high <= 1000 | rad |
+    | ``trolley_distance``, ``hoist_distance`` | (0, 0) | 0 <= low <= high <= 1e4 | m |
+    | ``base_max_speed``, ``base_max_acceleration`` | 0.2 m/s, 0.5 m/s^2 | drive | base drives |
+    | ``slew_max_speed``, ``slew_max_acceleration`` | 0.5 rad/s, 1.0 rad/s^2 | drive | slew |
+    | ``trolley_max_speed``, ``trolley_max_acceleration`` | 0.3 m/s, 0.6 m/s^2 | drive | trolley |
+    | ``hoist_max_speed``, ``hoist_max_acceleration`` | 0.2 m/s, 0.5 m/s^2 | drive | hoist |
+    | ``ideal_drive`` | False | bool | velocities follow commands at once |
+    | ``drive_time_constant`` | 0.0 s | >= 0, finite | first-order lag of every drive |
+    | ``radius_limits`` | (0.2, 1.5) m | within [0, 1000], low < high | trolley travel |
+    | ``cable_length_limits`` | (0.3, 2.5) m | within [0.001, 1000], low < high | hoist range |
+    | ``workspace`` | (-3, 3) m | within ±1e4, low < high | base range in x and y |
+    | ``physics_dt``, ``control_dt`` | 0.02 s, 0.02 s | dt | substep, control step (below) |
+    | ``episode_duration`` | 20.0 s | > 0, finite | time limit |
+    | ``settle_tolerance`` | 0.5 deg (rad) | > 0, finite | settling threshold |
+    | ``reward_weights`` | see Rewards | each in [0, 1e6] | |
+    | ``render_mode`` | None | | ``"human"`` or ``"rgb_array"`` |
 
-    Invalid values raise ``ValueError`` naming the argument; an unknown
-    keyword raises ``TypeError``.
+    Drive: top speeds in [0.001, 100] (m/s or rad/s), acceleration limits in
+    [0.001, 1e4] (m/s^2 or rad/s^2) or inf. Dt: ``physics_dt`` in [1e-6, 0.1]
+    s, ``control_dt`` in (0, 10] s, a whole multiple of ``physics_dt``, at
+    most 10000 substeps. Numbers are ``int`` or ``float`` (numpy ones too),
+    flags ``bool``. Invalid values (of the wrong type, or outside the ranges)
+    raise ``ValueError`` naming the argument; an unknown keyword raises
+    ``TypeError``. Scalar ``reset`` options are finite numbers (distances
+    within ±1e4 m, ``slew_distance`` within ±1000 rad); ``swing`` is four
+    finite numbers, the offset within the cable's reach and the velocities
+    within ±1000 m/s.
 
     The physics substep defaults to the control step (20 ms): the tower's
     integrator is second order (velocity Verlet with the exact tension), and
@@ -201,7 +226,17 @@ class TowerCraneEnv(CraneEnv):
         reward_weights: Mapping[str, float] | None = None,
         render_mode: str | None = None,
     ) -> None:
-        tau, ideal = drive_time_constant, bool(ideal_drive)
+        tau, ideal = ("drive_time_constant", drive_time_constant), ("ideal_drive", ideal_drive)
+        specs = {}
+        for name, speed, accel, unit in (
+            ("base", base_max_speed, base_max_acceleration, "m"),
+            ("slew", slew_max_speed, slew_max_acceleration, "rad"),
+            ("trolley", trolley_max_speed, trolley_max_acceleration, "m"),
+            ("hoist", hoist_max_speed, hoist_max_acceleration, "m"),
+        ):
+            specs[name] = drive_spec(
+                (f"{name}_max_speed", speed), (f"{name}_max_acceleration", accel), tau, ideal, unit
+            )
         self.config = TowerCraneConfig(
             cable_length=cable_length,
             payload_mass=payload_mass,
@@ -209,13 +244,13 @@ class TowerCraneEnv(CraneEnv):
             trolley_radius=trolley_radius,
             slew_angle=slew_angle,
             physics_dt=physics_dt,
-            base=DriveSpec(base_max_speed, base_max_acceleration, tau, ideal),
-            slew=DriveSpec(slew_max_speed, slew_max_acceleration, tau, ideal),
-            trolley=DriveSpec(trolley_max_speed, trolley_max_acceleration, tau, ideal),
-            hoist=DriveSpec(hoist_max_speed, hoist_max_acceleration, tau, ideal),
-            radius_limits=tuple(radius_limits),  # type: ignore[arg-type]
-            cable_length_limits=tuple(cable_length_limits),  # type: ignore[arg-type]
-            workspace=tuple(workspace),  # type: ignore[arg-type]
+            base=specs["base"],
+            slew=specs["slew"],
+            trolley=specs["trolley"],
+            hoist=specs["hoist"],
+            radius_limits=radius_limits,  # type: ignore[arg-type]
+            cable_length_limits=cable_length_limits,  # type: ignore[arg-type]
+            workspace=workspace,  # type: ignore[arg-type]
         )
         if isinstance(base_direction, str):
             if base_direction not in ("perpendicular", "random"):
@@ -223,11 +258,11 @@ class TowerCraneEnv(CraneEnv):
                     "base_direction must be 'perpendicular', 'random' or an angle in rad, "
                     f"got {base_direction!r}"
                 )
-        elif not math.isfinite(float(base_direction)):
-            raise ValueError(f"base_direction must be finite, got {base_direction!r}")
+        else:
+            base_direction = real("base_direction", base_direction, unit="rad")
         self.base_direction = base_direction
         self.base_distance = _range("base_distance", base_distance)
-        self.slew_distance = _range("slew_distance", slew_distance)
+        self.slew_distance = _range("slew_distance", slew_distance, upper=MAX_SLEW)
         self.trolley_distance = _range("trolley_distance", trolley_distance)
         self.hoist_distance = _range("hoist_distance", hoist_distance)
         lo, hi = self.config.workspace
@@ -284,12 +319,15 @@ class TowerCraneEnv(CraneEnv):
     def _build(self, options: Mapping[str, Any]) -> None:
         cfg = self.config
         rng = self.np_random
-        for key, value in options.items():
-            if key != "swing" and not math.isfinite(float(value)):
-                raise ValueError(f"options[{key!r}] must be finite, got {value!r}")
-        dist = float(options.get("base_distance", rng.uniform(*self.base_distance)))
-        if "base_direction" in options:
-            angle = float(options["base_direction"])
+        opts = {
+            key: real(f"options[{key!r}]", value, -bound, bound, unit=unit)
+            for key, value in options.items()
+            if key != "swing"
+            for bound, unit in (_OPTION_BOUNDS[key],)
+        }
+        dist = float(opts.get("base_distance", rng.uniform(*self.base_distance)))
+        if "base_direction" in opts:
+            angle = opts["base_direction"]
         elif self.base_direction == "perpendicular":
             angle = cfg.slew_angle + (0.5 * math.pi if rng.random() < 0.5 else -0.5 * math.pi)
         elif self.base_direction == "random":
@@ -300,14 +338,14 @@ class TowerCraneEnv(CraneEnv):
         lo, hi = cfg.workspace
         if not (lo < -0.5 * abs(dist) and 0.5 * abs(dist) < hi):
             raise ValueError(f"base_distance must fit within workspace {cfg.workspace}, got {dist}")
-        slew = float(options.get("slew_distance", self._signed(rng, self.slew_distance)))
+        slew = float(opts.get("slew_distance", self._signed(rng, self.slew_distance)))
         rlo, rhi = cfg.radius_limits
-        dr = float(options.get("trolley_distance", self._signed(rng, self.trolley_distance)))
+        dr = float(opts.get("trolley_distance", self._signed(rng, self.trolley_distance)))
         llo, lhi = cfg.cable_length_limits
-        dl = float(options.get("hoist_distance", self._signed(rng, self.hoist_distance)))
-        if "trolley_distance" in options and not rlo <= cfg.trolley_radius + dr <= rhi:
+        dl = float(opts.get("hoist_distance", self._signed(rng, self.hoist_distance)))
+        if "trolley_distance" in opts and not rlo <= cfg.trolley_radius + dr <= rhi:
             raise ValueError(f"options['trolley_distance'] must keep r within {cfg.radius_limits}")
-        if "hoist_distance" in options and not llo <= cfg.cable_length + dl <= lhi:
+        if "hoist_distance" in opts and not llo <= cfg.cable_length + dl <= lhi:
             raise ValueError(
                 f"options['hoist_distance'] must keep l within {cfg.cable_length_limits}"
             )
