@@ -179,6 +179,7 @@ class CraneEnv(gym.Env):
         self.settle_tolerance = float(settle_tolerance)
         self.render_mode = render_mode
         self.action_space = spaces.Box(-1.0, 1.0, shape=(len(act),), dtype=np.float32)
+        self._action_shape = (len(act),)
         self._renderer: Any = None
         self._references: list[RawReference] = []
         self._targets: list[float] = []
@@ -203,14 +204,19 @@ class CraneEnv(gym.Env):
         raise NotImplementedError
 
     def _observation(self) -> np.ndarray:
-        """Return the observation as float32; raise if the physics produced a non-finite value."""
+        """Return the observation as float32; raise if it holds a non-finite value.
+
+        The check is on the float32 values, so a finite value too large for
+        float32 is caught too (the dot product is non-finite if any entry is,
+        and it can overflow only for entries beyond 1e19, checked one by one).
+        """
         values = self._observation_values()
-        # a NaN or inf anywhere makes the sum non-finite
-        if not math.isfinite(sum(values)):  # pragma: no cover - guarded by the physics tests
-            raise RuntimeError(
+        obs = np.array(values, dtype=np.float32)
+        if not math.isfinite(obs.dot(obs)) and not np.isfinite(obs).all():
+            raise RuntimeError(  # pragma: no cover - guarded by the physics tests
                 f"non-finite observation {values}; the simulation diverged (please report this)"
             )
-        return np.array(values, dtype=np.float32)
+        return obs
 
     def _swing(self) -> float:  # pragma: no cover - abstract
         raise NotImplementedError
@@ -351,21 +357,18 @@ class CraneEnv(gym.Env):
         """Apply one action for ``control_dt`` seconds (see the env card)."""
         if not self._references:
             raise RuntimeError("call reset() before step()")
-        n_act = len(self.actuated)
-        try:
-            if type(action) is np.ndarray and action.shape == (n_act,):
-                a = action.tolist()
-            else:
-                a = np.asarray(action, dtype=np.float64).ravel().tolist()
-        except (TypeError, ValueError) as exc:
-            raise ValueError(f"action must be numeric, got {action!r}") from exc
-        if len(a) != n_act:
-            raise ValueError(
-                f"action must have shape ({n_act},) for actuated inputs "
-                f"{list(self.actuated)}, got shape {np.shape(action)}"
-            )
+        # the common case, a float array of the right shape, costs three checks
+        if (
+            type(action) is np.ndarray
+            and action.shape == self._action_shape
+            and action.dtype.kind == "f"
+        ):
+            a = action.tolist()
+        else:
+            a = self._action_values(action)
         if not math.isfinite(sum(a)):  # any NaN or inf makes the sum non-finite
-            raise ValueError(f"action must be finite, got {a}; the state is unchanged")
+            if not all(math.isfinite(v) for v in a):  # (or huge finite values overflow it)
+                raise ValueError(f"action must be finite, got {a}; the state is unchanged")
         # clip, build the commands (the raw reference for the inputs the policy
         # does not drive) and the action change, in one pass
         if self._ref_time == self._time:
@@ -419,6 +422,37 @@ class CraneEnv(gym.Env):
         if self.render_mode == "human":
             self.render()
         return obs, reward, terminated, truncated, info
+
+    def _action_values(self, action: Any) -> list[float]:
+        """Return an action that is not a float array of the right shape as a list of floats.
+
+        Accepts arrays, lists and tuples of real numbers (floats and integers,
+        not booleans, strings, complex numbers or dates) of shape
+        ``(len(actuated),)``; anything else raises ``ValueError`` before the
+        state is touched.
+        """
+        n_act = len(self.actuated)
+        expected = (
+            f"action must be an array of real numbers of shape ({n_act},) for actuated inputs "
+            f"{list(self.actuated)}"
+        )
+        try:
+            arr = np.asarray(action)
+        except (TypeError, ValueError) as exc:
+            raise ValueError(f"{expected}, got {action!r}") from exc
+        if arr.shape != (n_act,):
+            raise ValueError(f"{expected}, got shape {arr.shape}: {action!r}")
+        kind = arr.dtype.kind
+        if kind in "fiu":
+            return [float(v) for v in arr.tolist()]
+        if kind == "O" and all(
+            isinstance(v, numbers.Real) and not isinstance(v, (bool, np.bool_)) for v in arr
+        ):
+            try:
+                return [float(v) for v in arr]
+            except (TypeError, ValueError, OverflowError) as exc:
+                raise ValueError(f"{expected}, got {action!r}") from exc
+        raise ValueError(f"{expected}, got dtype {arr.dtype}: {action!r}")
 
     def render(self) -> np.ndarray | None:
         """Draw the crane (``rgb_array``: an (H, W, 3) uint8 array; ``human``: a window)."""
