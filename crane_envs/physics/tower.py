@@ -350,7 +350,10 @@ class TowerCraneModel:
         hoist = self.drives["hoist"]
         ln, lr = hoist.position, hoist.velocity
         rho2 = dx * dx + dy * dy
-        dz = -math.sqrt(max(ln * ln - rho2, 1e-300))
+        # within the model's reach (rho < l sin MAX_SWING) the first term is the larger;
+        # past it (the step that sets out_of_reach, and after) the cable is held at
+        # MAX_SWING so the reported swing and its rates stay finite
+        dz = -math.sqrt(max(ln * ln - rho2, (ln * _COS_MAX) ** 2))
         dzd = (ln * lr - (dx * wx + dy * wy)) / dz
         self._relative = (dx, dy, dz, wx, wy, dzd)
         return self._relative
