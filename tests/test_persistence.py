@@ -37,14 +37,6 @@ ENVS = {
         "crane_envs/PlanarCrane-v0", {"frequency_error": (-0.2, 0.2), "payload_mass": (0.5, 2.0)}
     ),
 }
-DOUBLE_PENDULUM = pytest.mark.xfail(
-    strict=True,
-    reason=(
-        "PlanarCrane double_pendulum: a pickled or deep-copied env leaves the original's "
-        "trajectory on the first step (~3e-6 in the observation); the single pendulum is exact. "
-        "crane_envs/physics is being refactored elsewhere; reported"
-    ),
-)
 CLONES = {"pickle": lambda env: pickle.loads(pickle.dumps(env)), "deepcopy": copy.deepcopy}
 
 
@@ -64,9 +56,7 @@ def run(env, actions, reset_after=True):
 
 
 @pytest.mark.parametrize("how", sorted(CLONES))
-@pytest.mark.parametrize(
-    "name", [*sorted(ENVS), pytest.param("planar-double-pendulum", marks=DOUBLE_PENDULUM)]
-)
+@pytest.mark.parametrize("name", [*sorted(ENVS), "planar-double-pendulum"])
 def test_a_clone_taken_mid_episode_continues_identically(name, how):
     if name == "planar-double-pendulum":
         env = gym.make("crane_envs/PlanarCrane-v0", double_pendulum=True)

@@ -206,6 +206,67 @@ class PlanarCraneConfig:
         return {n: specs[n] for n in self.input_names}
 
 
+_JN_ACC_UNKNOWN = -1
+_jn_acc_index: int | None = None
+
+
+def _pin_joint_impulse_index() -> int:
+    """Return where Chipmunk keeps a pin joint's accumulated impulse (``jnAcc``), in doubles.
+
+    The solver warm-starts every substep from each joint's impulse of the
+    previous one, so a pickled model continues bit for bit only if that
+    impulse comes back too; pymunk neither pickles it nor exposes it (only
+    its magnitude, ``PinJoint.impulse``), and its struct is opaque to cffi.
+    Chipmunk's ``cpPinJoint`` holds ``anchorA, anchorB, dist, r1, r2, n,
+    nMass, jnAcc`` in that order, so this finds a probe joint's anchors and
+    distance in its memory and checks the double 12 places on against the
+    public ``impulse``. Returns -1 if the layout is not the expected one.
+    """
+    global _jn_acc_index
+    if _jn_acc_index is not None:
+        return _jn_acc_index
+    space = pymunk.Space()
+    space.gravity = (0.3, -9.81)
+    body = pymunk.Body(1.0, 1.0)
+    body.position = (0.5, -1.0)
+    body.velocity = (0.2, 0.1)
+    joint = pymunk.PinJoint(space.static_body, body, (0.25, -0.5), (0.75, 0.125))
+    joint.distance = 1.125
+    space.add(body, joint)
+    space.step(0.002)
+    words = _ffi.cast("double *", joint._constraint)
+    pattern = [0.25, -0.5, 0.75, 0.125, 1.125]
+    index = _JN_ACC_UNKNOWN
+    for i in range(14):
+        if [words[i + k] for k in range(5)] == pattern:
+            j = i + 12
+            nx, ny = words[j - 3], words[j - 2]
+            if (
+                words[j] != 0.0
+                and abs(words[j]) == joint.impulse
+                and abs(nx * nx + ny * ny - 1) < 1e-12
+            ):
+                index = j
+            break
+    _jn_acc_index = index
+    return index
+
+
+def _joint_impulses(joints: Sequence[pymunk.PinJoint]) -> list[float] | None:
+    """Read each pin joint's accumulated impulse (None if the layout is unknown)."""
+    index = _pin_joint_impulse_index()
+    if index == _JN_ACC_UNKNOWN:
+        return None
+    return [float(_ffi.cast("double *", j._constraint)[index]) for j in joints]
+
+
+def _set_joint_impulses(joints: Sequence[pymunk.PinJoint], impulses: Sequence[float]) -> None:
+    """Write back what :func:`_joint_impulses` read (the layout is known then)."""
+    index = _pin_joint_impulse_index()
+    for joint, value in zip(joints, impulses, strict=True):
+        _ffi.cast("double *", joint._constraint)[index] = value
+
+
 def double_pendulum_linearization(
     cable_length: float,
     rigging_length: float,
@@ -396,15 +457,35 @@ class PlanarCraneModel:
         self._damping_length = -1.0
 
     def __getstate__(self) -> dict:
-        """Pickle support: the cffi handles are rebuilt from the pymunk objects."""
+        """Pickle support: the cffi handles are rebuilt from the pymunk objects.
+
+        pymunk pickles the bodies, the joints and the space's last time step but
+        not the joints' accumulated impulses, from which Chipmunk warm-starts
+        the next substep's solver; with two chained joints (the double
+        pendulum) the solver's result depends on them, so they are saved here
+        (see :func:`_pin_joint_impulse_index`).
+        """
         state = self.__dict__.copy()
         del state["_body_ptrs"]
+        impulses = _joint_impulses(self.joints)
+        if impulses is None and len(self.joints) > 1:
+            warnings.warn(
+                "this pymunk's pin joint layout is unknown: a copy of a double-pendulum "
+                "model continues only approximately",
+                RuntimeWarning,
+                stacklevel=2,
+            )
+        state["_joint_impulses"] = impulses
         return state
 
     def __setstate__(self, state: dict) -> None:
-        """Restore a pickled model."""
+        """Restore a pickled model, the joints' accumulated impulses included."""
+        state = dict(state)
+        impulses = state.pop("_joint_impulses", None)
         self.__dict__.update(state)
         self._body_ptrs = [b._body for b in self.bodies]
+        if impulses is not None:
+            _set_joint_impulses(self.joints, impulses)
 
     # ------------------------------------------------------------------ state
     @property
