@@ -9,8 +9,8 @@ was (the pickled env is byte-identical and its next steps match a twin that
 never saw the bad action); a finite action is clipped to the box and never
 yields a non-finite observation, reward or info value.
 
-Bugs the fuzzers found in code owned elsewhere are pinned by the
-``xfail(strict=True)`` tests at the end, each with the input and what happens.
+Bugs the fuzzers found are kept as regression tests at the end, each with
+the input and what used to happen.
 """
 
 from __future__ import annotations
@@ -134,9 +134,6 @@ ARGUMENTS: dict[str, dict[str, str]] = {
 }
 """Numeric arguments of each env and what their valid values are."""
 
-DRIVE_FIELDS = ("max_speed", "max_acceleration", "time_constant")
-"""Drive limits are checked by ``DriveSpec``, whose messages name its own field."""
-
 NON_FINITE = st.sampled_from([NAN, INF, -INF])
 
 
@@ -166,8 +163,8 @@ def invalid_value(kind: str) -> st.SearchStrategy[Any]:
 
 
 def names_the_argument(message: str, name: str) -> bool:
-    """Whether an error message names argument ``name`` (drive limits by their field)."""
-    return name in message or any(name.endswith(f) and f in message for f in DRIVE_FIELDS)
+    """Whether an error message names argument ``name`` (drive limits included)."""
+    return name in message
 
 
 @st.composite
@@ -658,75 +655,157 @@ def test_domain_randomization_rejects_an_unusable_env_id(env_id, ranges):
         DomainRandomization(env_id, ranges)
 
 
-# --------------------------------------------------------------------------- bugs pinned (xfail)
-
-OWNED = "crane_envs/envs and crane_envs/physics are being refactored elsewhere; reported"
+# --------------------------------------------------------------------------- regressions
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason=f"wrong-type arguments raise float()'s message, not the argument's name ({OWNED})",
-)
 @pytest.mark.parametrize(
     "env_id, name, value",
     [
-        (PLANAR, "cable_length", "abc"),  # ValueError: could not convert string to float
-        (PLANAR, "payload_mass", None),  # TypeError: float() argument must be ...
-        (TOWER, "trolley_radius", [1.0]),  # TypeError: float() argument must be ...
-        (TWO_MASS, "mass1", "1.0"),  # accepted, then TypeError: can't multiply sequence
-        (BEAM, "max_acceleration", None),  # TypeError: '>' not supported ...
-        (PLANAR, "move_distance", "ab"),  # ValueError: could not convert string to float: 'a'
-        (PLANAR, "cable_length_limits", ()),  # ValueError: not enough values to unpack
-        (TOWER, "workspace", (-3.0, 0.0, 3.0)),  # ValueError: too many values to unpack
-        (BEAM, "move_distance", (0.5,)),  # ValueError: not enough values to unpack
+        (PLANAR, "cable_length", "abc"),  # was: ValueError: could not convert string to float
+        (PLANAR, "payload_mass", None),  # was: TypeError: float() argument must be ...
+        (TOWER, "trolley_radius", [1.0]),  # was: TypeError: float() argument must be ...
+        (TWO_MASS, "mass1", "1.0"),  # was: accepted, then TypeError: can't multiply sequence
+        (BEAM, "max_acceleration", None),  # was: TypeError: '>' not supported ...
+        (PLANAR, "move_distance", "ab"),  # was: ValueError: could not convert string to float
+        (PLANAR, "cable_length_limits", ()),  # was: ValueError: not enough values to unpack
+        (TOWER, "workspace", (-3.0, 0.0, 3.0)),  # was: ValueError: too many values to unpack
+        (BEAM, "move_distance", (0.5,)),  # was: ValueError: not enough values to unpack
+        (BEAM, "rail_limits", {"low": -1.0, "high": 1.0}),
+        (PLANAR, "damping_ratio", 0.1 + 0j),
+        (PLANAR, "payload_mass", True),
+        (TOWER, "base_direction", None),
+        (TOWER, "slew_angle", "0"),
+        (TWO_MASS, "u2_on", None),
+        (TWO_MASS, "damping", "0.1"),
+        (PLANAR, "actuated", 5),
+        (TOWER, "actuated", [["slew"]]),
+        (PLANAR, "reward_weights", {"swing": "1"}),
+        (BEAM, "reward_weights", [("swing", 1.0)]),
+        (PLANAR, "render_mode", 5),
+        (TOWER, "control_dt", "0.02"),
+        (TWO_MASS, "episode_duration", None),
     ],
 )
-def test_a_wrong_type_argument_is_an_error_naming_it(env_id, name, value):
-    with pytest.raises((ValueError, TypeError)) as err:
+def test_a_wrong_type_argument_is_a_value_error_naming_it(env_id, name, value):
+    with pytest.raises(ValueError) as err:
         env_class(env_id)(**{name: value})
-    assert name in str(err.value)
+    assert name in str(err.value), str(err.value)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason=f"drive-limit errors name the DriveSpec field, not the env argument ({OWNED})",
+@pytest.mark.parametrize(
+    "env_id, name",
+    [
+        (PLANAR, "hoist"),
+        (PLANAR, "double_pendulum"),
+        (PLANAR, "two_drives"),
+        (PLANAR, "ideal_drive"),
+        (TOWER, "ideal_drive"),
+        (BEAM, "ideal_drive"),
+    ],
 )
-def test_a_drive_limit_error_names_the_env_argument():
-    with pytest.raises(ValueError, match="hoist_max_acceleration"):
-        env_class(TOWER)(hoist_max_acceleration=0.0)  # "max_acceleration must be > 0"
+@pytest.mark.parametrize("value", ["False", 0, 1, None, "yes"])
+def test_a_flag_must_be_a_bool(env_id, name, value):
+    # bool("False") is True: a string once switched the hoist on
+    with pytest.raises(ValueError, match=name):
+        env_class(env_id)(**{name: value})
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason=f"finite but huge accepted arguments overflow at reset or step ({OWNED})",
+def test_numpy_bools_are_flags():
+    env = env_class(PLANAR)(hoist=np.bool_(True), double_pendulum=np.False_)
+    assert env.config.hoist is True and env.config.double_pendulum is False
+
+
+@pytest.mark.parametrize(
+    "env_id, name, value",
+    [
+        (TOWER, "hoist_max_acceleration", 0.0),  # was: "max_acceleration must be > 0"
+        (TOWER, "slew_max_speed", -1.0),
+        (TOWER, "base_max_acceleration", NAN),
+        (TOWER, "trolley_max_speed", INF),
+        (TOWER, "drive_time_constant", -0.1),
+        (PLANAR, "hoist_max_speed", 0.0),
+        (PLANAR, "hoist_max_acceleration", -INF),
+        (PLANAR, "max_acceleration", 0.0),
+        (PLANAR, "drive_time_constant", NAN),
+        (BEAM, "theta_max_acceleration", 0.0),
+        (BEAM, "theta_max_speed", 1e308),
+        (TWO_MASS, "max_force", 0.0),
+    ],
 )
+def test_a_drive_limit_error_names_the_env_argument(env_id, name, value):
+    with pytest.raises(ValueError, match=name):
+        env_class(env_id)(**{name: value})
+
+
 @pytest.mark.parametrize(
     "env_id, kwargs",
     [
-        (PLANAR, {"cable_length": 1e308}),  # RuntimeError: non-finite observation
-        (PLANAR, {"max_speed": 1e308}),  # OverflowError in PulseReference
-        (PLANAR, {"control_dt": 1e308}),  # OverflowError: round(inf) in CraneEnv
-        (TWO_MASS, {"stiffness": 1e308}),  # RuntimeError: non-finite observation
-        (BEAM, {"theta_max_speed": 1e308}),  # OverflowError in PulseReference
+        (PLANAR, {"cable_length": 1e308}),  # was: RuntimeError: non-finite observation
+        (PLANAR, {"max_speed": 1e308}),  # was: OverflowError in the drive profile
+        (PLANAR, {"control_dt": 1e308}),  # was: OverflowError: round(inf) in CraneEnv
+        (TWO_MASS, {"stiffness": 1e308}),  # was: RuntimeError: non-finite observation
+        (BEAM, {"theta_max_speed": 1e308}),  # was: OverflowError in the drive profile
+        (TWO_MASS, {"max_force": 1e300}),  # was: inf in the float32 observation
+        (PLANAR, {"payload_mass": 1e-308}),  # was: RuntimeError: non-finite observation
+        (PLANAR, {"rail_limits": (-1e308, 1e308), "move_distance": (1e307, 1e308)}),
+        (PLANAR, {"physics_dt": 1e-300, "control_dt": 1e-299}),
+        (TOWER, {"reward_weights": {"swing": 1e308}}),
     ],
 )
-def test_an_accepted_extreme_argument_builds_and_steps(env_id, kwargs):
-    try:
-        env = env_class(env_id)(**kwargs)
-    except ValueError as err:  # rejecting it, naming it, is fine too
-        assert next(iter(kwargs)) in str(err)
-        return
-    env.reset(seed=0)
-    check_step(env.step(env.action_space.sample()))
+def test_an_extreme_argument_is_refused_naming_it(env_id, kwargs):
+    with pytest.raises(ValueError) as err:
+        env_class(env_id)(**kwargs)
+    assert next(iter(kwargs)) in str(err.value), str(err.value)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason=(
-        "TowerCrane: on the swing_limit step the swing rates reach ~1e151 and overflow "
-        f"the float32 observation to inf; base.py checks finiteness before the cast ({OWNED})"
-    ),
-)
+EXTREME_ARGUMENTS = {
+    PLANAR: {**ARGUMENTS[PLANAR], "hoist_max_speed": POSITIVE},
+    TOWER: {
+        **ARGUMENTS[TOWER],
+        "slew_max_speed": POSITIVE,
+        "base_max_acceleration": ACCELERATION,
+        "hoist_max_speed": POSITIVE,
+        "trolley_max_acceleration": ACCELERATION,
+    },
+    TWO_MASS: ARGUMENTS[TWO_MASS],
+    BEAM: {**ARGUMENTS[BEAM], "max_acceleration": ACCELERATION, "theta_max_speed": POSITIVE},
+}
+"""The numeric arguments of each env, drive limits included."""
+
+WIDE = {
+    PLANAR: {"hoist": True, "double_pendulum": True, "actuated": ("trolley", "hoist")},
+    TOWER: {"actuated": ("base_x", "base_y", "slew", "trolley", "hoist")},
+    TWO_MASS: {"actuated": ("u1", "u2")},
+    BEAM: {"actuated": ("x1", "theta")},
+}
+
+
+@pytest.mark.parametrize("env_id", ENV_IDS)
+def test_a_tiny_or_huge_argument_is_refused_or_gives_a_finite_episode(env_id):
+    """Every numeric argument at 1e-300 ... 1.7e308: a ValueError naming it, or finite steps."""
+    for name, kind in sorted(EXTREME_ARGUMENTS[env_id].items()):
+        if kind == INTERVAL:
+            values: list[Any] = [(0.0, 1e308), (-1e308, 1e308), (1e300, 1e301), (1e-300, 2e-300)]
+        elif kind == ZETA:
+            values = [1e-300, 1.0 - 1e-15]
+        else:
+            values = [1e-300, 1e-9, 1e9, 1e300, 1.7e308]
+            values += [-v for v in values] if kind == FINITE else []
+        for value in values:
+            try:
+                env = env_class(env_id)(**{**WIDE[env_id], name: value})
+            except ValueError as err:
+                assert name in str(err), (name, value, str(err))
+                continue
+            env.reset(seed=0)
+            n = env.action_space.shape[0]
+            for v in (1.0, -1.0, 3e38, 0.0):
+                result = env.step(np.full(n, v, np.float32))
+                check_step(result)
+                if result[2] or result[3]:
+                    break
+
+
 def test_tower_observation_stays_finite_on_the_swing_limit_step():
     env = env_class(TOWER)(slew_max_speed=3.0, slew_max_acceleration=10.0)
     env.reset(seed=0)
@@ -735,34 +814,36 @@ def test_tower_observation_stays_finite_on_the_swing_limit_step():
         if result[2] or result[3]:
             break
     assert result[4].get("termination_reason") == "swing_limit"
-    check_step(result)
+    check_step(result)  # was: swing rates of 1e151, inf in the float32 observation
+    for _ in range(3):  # stepping on after the end stays finite too
+        check_step(env.step(np.array([1.0], np.float32)))
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason=f"wrong-type reset options raise float()'s message or OverflowError ({OWNED})",
-)
 @pytest.mark.parametrize(
     "env_id, key, value",
     [
-        (PLANAR, "distance", "abc"),  # ValueError: could not convert string to float
-        (PLANAR, "distance", None),  # TypeError: float() argument must be ...
-        (PLANAR, "swing", 0.1),  # TypeError: 'float' object is not iterable
-        (TOWER, "slew_distance", 1e308),  # OverflowError in PulseReference
-        (TWO_MASS, "deflection", 0.1),  # TypeError: 'float' object is not iterable
+        (PLANAR, "distance", "abc"),  # was: ValueError: could not convert string to float
+        (PLANAR, "distance", None),  # was: TypeError: float() argument must be ...
+        (PLANAR, "swing", 0.1),  # was: TypeError: 'float' object is not iterable
+        (PLANAR, "swing", "abcd"),
+        (PLANAR, "swing", [0.1, 1e308]),
+        (PLANAR, "hoist_distance", [0.1]),
+        (TOWER, "slew_distance", 1e308),  # was: OverflowError in PulseReference
+        (TOWER, "base_direction", "north"),
+        (TOWER, "swing", [0.0, 0.0, 1e308, 0.0]),
+        (TWO_MASS, "deflection", 0.1),  # was: TypeError: 'float' object is not iterable
+        (TWO_MASS, "distance", True),
+        (BEAM, "deflection", {"q": 0.1}),
+        (BEAM, "distance", 0.5j),
     ],
 )
-def test_a_wrong_type_reset_option_is_an_error_naming_it(env_id, key, value):
-    env = env_class(env_id)()
-    with pytest.raises((ValueError, TypeError)) as err:
+def test_a_wrong_type_reset_option_is_a_value_error_naming_it(env_id, key, value):
+    env = env_class(env_id)(hoist=True) if env_id == PLANAR else env_class(env_id)()
+    with pytest.raises(ValueError) as err:
         env.reset(seed=0, options={key: value})
-    assert key in str(err.value)
+    assert key in str(err.value), str(err.value)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason=f"non-numeric or mis-shaped actions are not refused with ValueError ({OWNED})",
-)
 @pytest.mark.parametrize(
     "action",
     [
@@ -771,13 +852,48 @@ def test_a_wrong_type_reset_option_is_an_error_naming_it(env_id, key, value):
         "0.5",  # converted and stepped
         np.datetime64("2020"),  # converted to 50.0, clipped and stepped
         np.zeros((1, 1), np.float32),  # wrong shape, ravelled and stepped
+        np.array([True]),
+        np.array(["2020-01-01"], dtype="datetime64[D]"),
+        np.array([1], dtype="timedelta64[s]"),
+        0.5,
+        [[0.5]],
+        [True],
+        np.array([0.5], dtype=object).reshape(1, 1),
+        [10**400],  # a real number, but beyond float
     ],
-    ids=["str-array", "complex", "str", "datetime", "shape-1x1"],
+    ids=[
+        "str-array",
+        "complex",
+        "str",
+        "datetime",
+        "shape-1x1",
+        "bool-array",
+        "datetime-array",
+        "timedelta-array",
+        "scalar",
+        "nested-list",
+        "bool-list",
+        "object-1x1",
+        "int-beyond-float",
+    ],
 )
 def test_a_non_numeric_or_mis_shaped_action_raises_value_error(action):
     env = env_class(PLANAR)()
     env.reset(seed=0)
     before = pickle.dumps(env)
-    with pytest.raises(ValueError, match="action"):
+    with pytest.raises(ValueError, match=r"action.*\(1,\)"):
         env.step(action)
     assert pickle.dumps(env) == before
+
+
+@pytest.mark.parametrize(
+    "action",
+    [[0.5], (0.5,), [1], np.array([1], np.int32), np.array([0.5], object), [10**30], [1e308]],
+    ids=["list", "tuple", "int-list", "int-array", "object-array", "huge-int", "huge-float"],
+)
+def test_real_number_actions_of_the_right_shape_step_like_the_float_array(action):
+    env, twin = env_class(PLANAR)(), env_class(PLANAR)()
+    env.reset(seed=0)
+    twin.reset(seed=0)
+    expected = np.clip(np.array([float(np.asarray(action, dtype=object)[0])]), -1.0, 1.0)
+    same_step(env.step(action), twin.step(expected), ignore_clipping=True)
