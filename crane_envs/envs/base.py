@@ -30,6 +30,9 @@ from crane_envs.physics.drives import Drive, DriveSpec
 
 __all__ = ["CraneEnv", "PulseReference", "RawReference"]
 
+_FLOAT32_MAX = float(np.finfo(np.float32).max)
+"""Largest finite float32; a larger observation value would be cast to inf."""
+
 
 class RawReference(Protocol):
     """What the base env reads from an input's raw reference.
@@ -206,13 +209,15 @@ class CraneEnv(gym.Env):
     def _observation(self) -> np.ndarray:
         """Return the observation as float32; raise if it holds a non-finite value.
 
-        The check is on the float32 values, so a finite value too large for
-        float32 is caught too (the dot product is non-finite if any entry is,
-        and it can overflow only for entries beyond 1e19, checked one by one).
+        A finite value too large for float32 would become inf in the cast, so
+        the values are checked against float32's range: their Euclidean norm
+        (``math.hypot``, NaN or inf if any value is, and never overflowing)
+        bounds every one of them; only when it reaches float32's largest value
+        are the cast values checked one by one.
         """
         values = self._observation_values()
         obs = np.array(values, dtype=np.float32)
-        if not math.isfinite(obs.dot(obs)) and not np.isfinite(obs).all():
+        if not math.hypot(*values) < _FLOAT32_MAX and not np.isfinite(obs).all():
             raise RuntimeError(  # pragma: no cover - guarded by the physics tests
                 f"non-finite observation {values}; the simulation diverged (please report this)"
             )
