@@ -9,7 +9,8 @@ truncation -> info. Each crane family says only what differs.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
+import numbers
+from collections.abc import Iterable, Mapping, Sequence
 from typing import Any, ClassVar, Protocol
 
 import gymnasium as gym
@@ -18,9 +19,19 @@ from gymnasium import spaces
 
 from crane_envs.metrics import EpisodeRecorder
 from crane_envs.modal import ModalModel
+from crane_envs.physics.checks import (
+    MAX_CONTROL_DT,
+    MAX_SUBSTEPS,
+    MAX_WEIGHT,
+    PHYSICS_DT_RANGE,
+    real,
+)
 from crane_envs.physics.drives import Drive, DriveSpec
 
 __all__ = ["CraneEnv", "PulseReference", "RawReference"]
+
+_FLOAT32_MAX = float(np.finfo(np.float32).max)
+"""Largest finite float32; a larger observation value would be cast to inf."""
 
 
 class RawReference(Protocol):
@@ -113,35 +124,36 @@ class CraneEnv(gym.Env):
         render_mode: str | None,
     ) -> None:
         super().__init__()
-        for name, value in (
-            ("physics_dt", physics_dt),
-            ("control_dt", control_dt),
-            ("episode_duration", episode_duration),
-            ("settle_tolerance", settle_tolerance),
-        ):
-            if not (math.isfinite(value) and value > 0):
-                raise ValueError(f"{name} must be finite and > 0, got {value!r}")
+        physics_dt = real("physics_dt", physics_dt, *PHYSICS_DT_RANGE, unit="s")
+        control_dt = real("control_dt", control_dt, 0.0, MAX_CONTROL_DT, low_open=True, unit="s")
+        episode_duration = real("episode_duration", episode_duration, 0.0, low_open=True, unit="s")
+        settle_tolerance = real("settle_tolerance", settle_tolerance, 0.0, low_open=True)
         n_sub = control_dt / physics_dt
         if abs(n_sub - round(n_sub)) > 1e-9 or round(n_sub) < 1:
             raise ValueError(
                 f"control_dt ({control_dt!r} s) must be a whole multiple of physics_dt "
                 f"({physics_dt!r} s)"
             )
-        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+        if round(n_sub) > MAX_SUBSTEPS:
             raise ValueError(
-                f"render_mode must be one of {self.metadata['render_modes']} or None, "
-                f"got {render_mode!r}"
+                f"control_dt ({control_dt!r} s) must be at most {MAX_SUBSTEPS} physics_dt "
+                f"({physics_dt!r} s) long"
             )
+        modes = self.metadata["render_modes"]
+        if render_mode is not None and not (isinstance(render_mode, str) and render_mode in modes):
+            raise ValueError(f"render_mode must be one of {modes} or None, got {render_mode!r}")
         self.input_names = tuple(input_names)
         if isinstance(actuated, str):
             actuated = (actuated,)
+        choice = (
+            f"actuated must be a non-empty list of distinct inputs from {list(self.input_names)}"
+        )
+        if isinstance(actuated, Mapping) or not isinstance(actuated, Iterable):
+            raise ValueError(f"{choice}, got {actuated!r}")
         act = tuple(actuated)
-        unknown = [a for a in act if a not in self.input_names]
+        unknown = [a for a in act if not (isinstance(a, str) and a in self.input_names)]
         if not act or unknown or len(set(act)) != len(act):
-            raise ValueError(
-                f"actuated must be a non-empty list of distinct inputs from "
-                f"{list(self.input_names)}, got {list(act)}"
-            )
+            raise ValueError(f"{choice}, got {list(act)}")
         self.actuated = act
         self._act_index = [self.input_names.index(a) for a in act]
         self.drive_specs: dict[str, DriveSpec] = {n: drive_specs[n] for n in self.input_names}
@@ -149,15 +161,18 @@ class CraneEnv(gym.Env):
         self._max_speed = [float(drive_specs[n].max_speed) for n in self.input_names]
         weights = dict(self.DEFAULT_REWARD_WEIGHTS)
         if reward_weights is not None:
-            bad = set(reward_weights) - set(weights)
+            if not isinstance(reward_weights, Mapping):
+                raise ValueError(
+                    f"reward_weights must be a mapping of term names to weights, "
+                    f"got {reward_weights!r}"
+                )
+            bad = [k for k in reward_weights if k not in weights]
             if bad:
                 raise ValueError(
-                    f"reward_weights has unknown terms {sorted(bad)}; known: {sorted(weights)}"
+                    f"reward_weights has unknown terms {bad!r}; known: {sorted(weights)}"
                 )
             for k, v in reward_weights.items():
-                if not (math.isfinite(v) and v >= 0):
-                    raise ValueError(f"reward_weights[{k!r}] must be finite and >= 0, got {v!r}")
-                weights[k] = float(v)
+                weights[k] = real(f"reward_weights[{k!r}]", v, 0.0, MAX_WEIGHT)
         self.reward_weights = weights
         self._weights = (weights["swing"], weights["position"], weights["effort"])
         self.physics_dt = float(physics_dt)
@@ -167,6 +182,7 @@ class CraneEnv(gym.Env):
         self.settle_tolerance = float(settle_tolerance)
         self.render_mode = render_mode
         self.action_space = spaces.Box(-1.0, 1.0, shape=(len(act),), dtype=np.float32)
+        self._action_shape = (len(act),)
         self._renderer: Any = None
         self._references: list[RawReference] = []
         self._targets: list[float] = []
@@ -191,14 +207,21 @@ class CraneEnv(gym.Env):
         raise NotImplementedError
 
     def _observation(self) -> np.ndarray:
-        """Return the observation as float32; raise if the physics produced a non-finite value."""
+        """Return the observation as float32; raise if it holds a non-finite value.
+
+        A finite value too large for float32 would become inf in the cast, so
+        the values are checked against float32's range: their Euclidean norm
+        (``math.hypot``, NaN or inf if any value is, and never overflowing)
+        bounds every one of them; only when it reaches float32's largest value
+        are the cast values checked one by one.
+        """
         values = self._observation_values()
-        # a NaN or inf anywhere makes the sum non-finite
-        if not math.isfinite(sum(values)):  # pragma: no cover - guarded by the physics tests
-            raise RuntimeError(
+        obs = np.array(values, dtype=np.float32)
+        if not math.hypot(*values) < _FLOAT32_MAX and not np.isfinite(obs).all():
+            raise RuntimeError(  # pragma: no cover - guarded by the physics tests
                 f"non-finite observation {values}; the simulation diverged (please report this)"
             )
-        return np.array(values, dtype=np.float32)
+        return obs
 
     def _swing(self) -> float:  # pragma: no cover - abstract
         raise NotImplementedError
@@ -339,21 +362,18 @@ class CraneEnv(gym.Env):
         """Apply one action for ``control_dt`` seconds (see the env card)."""
         if not self._references:
             raise RuntimeError("call reset() before step()")
-        n_act = len(self.actuated)
-        try:
-            if type(action) is np.ndarray and action.shape == (n_act,):
-                a = action.tolist()
-            else:
-                a = np.asarray(action, dtype=np.float64).ravel().tolist()
-        except (TypeError, ValueError) as exc:
-            raise ValueError(f"action must be numeric, got {action!r}") from exc
-        if len(a) != n_act:
-            raise ValueError(
-                f"action must have shape ({n_act},) for actuated inputs "
-                f"{list(self.actuated)}, got shape {np.shape(action)}"
-            )
+        # the common case, a float array of the right shape, costs three checks
+        if (
+            type(action) is np.ndarray
+            and action.shape == self._action_shape
+            and action.dtype.kind == "f"
+        ):
+            a = action.tolist()
+        else:
+            a = self._action_values(action)
         if not math.isfinite(sum(a)):  # any NaN or inf makes the sum non-finite
-            raise ValueError(f"action must be finite, got {a}; the state is unchanged")
+            if not all(math.isfinite(v) for v in a):  # (or huge finite values overflow it)
+                raise ValueError(f"action must be finite, got {a}; the state is unchanged")
         # clip, build the commands (the raw reference for the inputs the policy
         # does not drive) and the action change, in one pass
         if self._ref_time == self._time:
@@ -407,6 +427,37 @@ class CraneEnv(gym.Env):
         if self.render_mode == "human":
             self.render()
         return obs, reward, terminated, truncated, info
+
+    def _action_values(self, action: Any) -> list[float]:
+        """Return an action that is not a float array of the right shape as a list of floats.
+
+        Accepts arrays, lists and tuples of real numbers (floats and integers,
+        not booleans, strings, complex numbers or dates) of shape
+        ``(len(actuated),)``; anything else raises ``ValueError`` before the
+        state is touched.
+        """
+        n_act = len(self.actuated)
+        expected = (
+            f"action must be an array of real numbers of shape ({n_act},) for actuated inputs "
+            f"{list(self.actuated)}"
+        )
+        try:
+            arr = np.asarray(action)
+        except (TypeError, ValueError) as exc:
+            raise ValueError(f"{expected}, got {action!r}") from exc
+        if arr.shape != (n_act,):
+            raise ValueError(f"{expected}, got shape {arr.shape}: {action!r}")
+        kind = arr.dtype.kind
+        if kind in "fiu":
+            return [float(v) for v in arr.tolist()]
+        if kind == "O" and all(
+            isinstance(v, numbers.Real) and not isinstance(v, (bool, np.bool_)) for v in arr
+        ):
+            try:
+                return [float(v) for v in arr]
+            except (TypeError, ValueError, OverflowError) as exc:
+                raise ValueError(f"{expected}, got {action!r}") from exc
+        raise ValueError(f"{expected}, got dtype {arr.dtype}: {action!r}")
 
     def render(self) -> np.ndarray | None:
         """Draw the crane (``rgb_array``: an (H, W, 3) uint8 array; ``human``: a window)."""

@@ -46,14 +46,27 @@ Angles are measured from the downward vertical, positive when the body lies at
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
 import pymunk
+from pymunk._chipmunk import ffi as _ffi
 from pymunk._chipmunk import lib as _cp
 
 from crane_envs.modal import ModalModel
+from crane_envs.physics.checks import (
+    LENGTH_RANGE,
+    MASS_RANGE,
+    MAX_POSITION,
+    MAX_RATE,
+    PHYSICS_DT_RANGE,
+    flag,
+    interval,
+    real,
+    real_sequence,
+)
 from crane_envs.physics.drives import Drive, DriveSpec
 
 __all__ = ["GRAVITY", "PlanarCraneConfig", "PlanarCraneModel", "double_pendulum_linearization"]
@@ -71,13 +84,6 @@ _set_velocity = _cp.cpBodySetVelocity
 _get_position = _cp.cpBodyGetPosition
 _get_velocity = _cp.cpBodyGetVelocity
 _set_gravity = _cp.cpSpaceSetGravity
-
-
-def _check_positive(name: str, value: float) -> float:
-    value = float(value)
-    if not (math.isfinite(value) and value > 0):
-        raise ValueError(f"{name} must be finite and > 0, got {value!r}")
-    return value
 
 
 @dataclass(frozen=True)
@@ -143,30 +149,46 @@ class PlanarCraneConfig:
     gravity: float = GRAVITY
 
     def __post_init__(self) -> None:
-        """Check every physical parameter; errors name the argument."""
-        _check_positive("cable_length", self.cable_length)
-        _check_positive("payload_mass", self.payload_mass)
-        _check_positive("physics_dt", self.physics_dt)
-        _check_positive("gravity", self.gravity)
-        _check_positive("hook_mass", self.hook_mass)
-        _check_positive("rigging_length", self.rigging_length)
-        _check_positive("trolley_travel", self.trolley_travel)
-        z = float(self.damping_ratio)
-        if not (math.isfinite(z) and 0.0 <= z < 1.0):
-            raise ValueError(f"damping_ratio must lie in [0, 1), got {self.damping_ratio!r}")
-        lo, hi = (float(v) for v in self.cable_length_limits)
-        if not (0 < lo < hi and math.isfinite(hi)):
-            raise ValueError(
-                f"cable_length_limits must satisfy 0 < low < high, got {self.cable_length_limits!r}"
-            )
+        """Check every physical parameter (errors name the argument); store floats and bools.
+
+        Lengths lie in :data:`~crane_envs.physics.checks.LENGTH_RANGE`, masses in
+        :data:`~crane_envs.physics.checks.MASS_RANGE`, ``physics_dt`` in
+        :data:`~crane_envs.physics.checks.PHYSICS_DT_RANGE` and the rail within
+        ``±``:data:`~crane_envs.physics.checks.MAX_POSITION`.
+        """
+        values: dict[str, object] = {
+            "cable_length": real("cable_length", self.cable_length, *LENGTH_RANGE, unit="m"),
+            "payload_mass": real("payload_mass", self.payload_mass, *MASS_RANGE, unit="kg"),
+            "damping_ratio": real("damping_ratio", self.damping_ratio, 0.0, 1.0, high_open=True),
+            "physics_dt": real("physics_dt", self.physics_dt, *PHYSICS_DT_RANGE, unit="s"),
+            "gravity": real("gravity", self.gravity, 0.0, 1e3, low_open=True, unit="m/s^2"),
+            "hook_mass": real("hook_mass", self.hook_mass, *MASS_RANGE, unit="kg"),
+            "rigging_length": real("rigging_length", self.rigging_length, *LENGTH_RANGE, unit="m"),
+            "trolley_travel": real(
+                "trolley_travel", self.trolley_travel, 0.0, MAX_POSITION, low_open=True, unit="m"
+            ),
+            "cable_length_limits": interval(
+                "cable_length_limits",
+                self.cable_length_limits,
+                *LENGTH_RANGE,
+                strict=True,
+                unit="m",
+            ),
+            "rail_limits": interval(
+                "rail_limits", self.rail_limits, -MAX_POSITION, MAX_POSITION, strict=True, unit="m"
+            ),
+            "two_drives": flag("two_drives", self.two_drives),
+            "hoist": flag("hoist", self.hoist),
+            "double_pendulum": flag("double_pendulum", self.double_pendulum),
+        }
+        for name, value in values.items():
+            object.__setattr__(self, name, value)
+        lo, hi = self.cable_length_limits
         if self.hoist and not lo <= self.cable_length <= hi:
             raise ValueError(
                 f"cable_length {self.cable_length!r} must lie within cable_length_limits "
                 f"{self.cable_length_limits!r}"
             )
-        rlo, rhi = (float(v) for v in self.rail_limits)
-        if not (rlo < rhi and math.isfinite(rlo) and math.isfinite(rhi)):
-            raise ValueError(f"rail_limits must satisfy low < high, got {self.rail_limits!r}")
         for name in ("trolley", "bridge", "hoist_drive"):
             if not isinstance(getattr(self, name), DriveSpec):
                 raise TypeError(f"{name} must be a DriveSpec, got {getattr(self, name)!r}")
@@ -182,6 +204,67 @@ class PlanarCraneConfig:
         """The drive of each input."""
         specs = {"bridge": self.bridge, "trolley": self.trolley, "hoist": self.hoist_drive}
         return {n: specs[n] for n in self.input_names}
+
+
+_JN_ACC_UNKNOWN = -1
+_jn_acc_index: int | None = None
+
+
+def _pin_joint_impulse_index() -> int:
+    """Return where Chipmunk keeps a pin joint's accumulated impulse (``jnAcc``), in doubles.
+
+    The solver warm-starts every substep from each joint's impulse of the
+    previous one, so a pickled model continues bit for bit only if that
+    impulse comes back too; pymunk neither pickles it nor exposes it (only
+    its magnitude, ``PinJoint.impulse``), and its struct is opaque to cffi.
+    Chipmunk's ``cpPinJoint`` holds ``anchorA, anchorB, dist, r1, r2, n,
+    nMass, jnAcc`` in that order, so this finds a probe joint's anchors and
+    distance in its memory and checks the double 12 places on against the
+    public ``impulse``. Returns -1 if the layout is not the expected one.
+    """
+    global _jn_acc_index
+    if _jn_acc_index is not None:
+        return _jn_acc_index
+    space = pymunk.Space()
+    space.gravity = (0.3, -9.81)
+    body = pymunk.Body(1.0, 1.0)
+    body.position = (0.5, -1.0)
+    body.velocity = (0.2, 0.1)
+    joint = pymunk.PinJoint(space.static_body, body, (0.25, -0.5), (0.75, 0.125))
+    joint.distance = 1.125
+    space.add(body, joint)
+    space.step(0.002)
+    words = _ffi.cast("double *", joint._constraint)
+    pattern = [0.25, -0.5, 0.75, 0.125, 1.125]
+    index = _JN_ACC_UNKNOWN
+    for i in range(14):
+        if [words[i + k] for k in range(5)] == pattern:
+            j = i + 12
+            nx, ny = words[j - 3], words[j - 2]
+            if (
+                words[j] != 0.0
+                and abs(words[j]) == joint.impulse
+                and abs(nx * nx + ny * ny - 1) < 1e-12
+            ):
+                index = j
+            break
+    _jn_acc_index = index
+    return index
+
+
+def _joint_impulses(joints: Sequence[pymunk.PinJoint]) -> list[float] | None:
+    """Read each pin joint's accumulated impulse (None if the layout is unknown)."""
+    index = _pin_joint_impulse_index()
+    if index == _JN_ACC_UNKNOWN:
+        return None
+    return [float(_ffi.cast("double *", j._constraint)[index]) for j in joints]
+
+
+def _set_joint_impulses(joints: Sequence[pymunk.PinJoint], impulses: Sequence[float]) -> None:
+    """Write back what :func:`_joint_impulses` read (the layout is known then)."""
+    index = _pin_joint_impulse_index()
+    for joint, value in zip(joints, impulses, strict=True):
+        _ffi.cast("double *", joint._constraint)[index] = value
 
 
 def double_pendulum_linearization(
@@ -341,12 +424,12 @@ class PlanarCraneModel:
         self.space.gravity = (0.0, -cfg.gravity)
 
         n = 2 if cfg.double_pendulum else 1
-        state = [0.0] * (2 * n) if swing is None else [float(v) for v in swing]
-        if len(state) != 2 * n or not all(math.isfinite(v) for v in state):
-            raise ValueError(f"swing must hold {2 * n} finite values, got {swing!r}")
+        state = [0.0] * (2 * n) if swing is None else real_sequence("swing", swing, 2 * n)
         angles, rates = state[:n], state[n:]
         if any(abs(a) >= 0.5 * math.pi for a in angles):
             raise ValueError(f"swing angles must lie within (-90, 90) degrees, got {angles!r}")
+        if any(abs(w) > MAX_RATE for w in rates):
+            raise ValueError(f"swing rates must lie within ±{MAX_RATE:g} rad/s, got {rates!r}")
         lengths = [cfg.cable_length, cfg.rigging_length][:n]
         masses = [cfg.hook_mass, cfg.payload_mass] if n == 2 else [cfg.payload_mass]
         px = py = vx = vy = 0.0
@@ -374,15 +457,35 @@ class PlanarCraneModel:
         self._damping_length = -1.0
 
     def __getstate__(self) -> dict:
-        """Pickle support: the cffi handles are rebuilt from the pymunk objects."""
+        """Pickle support: the cffi handles are rebuilt from the pymunk objects.
+
+        pymunk pickles the bodies, the joints and the space's last time step but
+        not the joints' accumulated impulses, from which Chipmunk warm-starts
+        the next substep's solver; with two chained joints (the double
+        pendulum) the solver's result depends on them, so they are saved here
+        (see :func:`_pin_joint_impulse_index`).
+        """
         state = self.__dict__.copy()
         del state["_body_ptrs"]
+        impulses = _joint_impulses(self.joints)
+        if impulses is None and len(self.joints) > 1:
+            warnings.warn(
+                "this pymunk's pin joint layout is unknown: a copy of a double-pendulum "
+                "model continues only approximately",
+                RuntimeWarning,
+                stacklevel=2,
+            )
+        state["_joint_impulses"] = impulses
         return state
 
     def __setstate__(self, state: dict) -> None:
-        """Restore a pickled model."""
+        """Restore a pickled model, the joints' accumulated impulses included."""
+        state = dict(state)
+        impulses = state.pop("_joint_impulses", None)
         self.__dict__.update(state)
         self._body_ptrs = [b._body for b in self.bodies]
+        if impulses is not None:
+            _set_joint_impulses(self.joints, impulses)
 
     # ------------------------------------------------------------------ state
     @property
