@@ -74,7 +74,18 @@ def test_reduced_comparison_writes_the_files_and_the_expected_rows(reduced, caps
     for name in ("results.csv", "results.json", "summary.md"):
         assert (first / name).stat().st_size > 0
     assert not list(first.glob("*.png"))
-    rows = _rows(first)
+    all_rows = _rows(first)
+    # the shipped learned agents join (with the train extra): on the ideal drive only the
+    # ShaperDesign agent's open-loop shaper, the residual agents train on the realistic one
+    learned = {r["policy"] for r in all_rows} - {"unshaped", "zv", "zvd", "mi_zv"}
+    try:
+        import stable_baselines3  # noqa: F401
+    except ImportError:
+        assert learned == set()
+    else:
+        assert learned == {"shaper-design-ppo"}
+        assert len([r for r in all_rows if r["policy"] in learned]) == 2 * 5
+    rows = [r for r in all_rows if r["policy"] not in learned]
     # mi_zv exists on the tower only: planar 3 policies, tower 4; 5 scenarios, 1 seed each
     assert len(rows) == (3 + 4) * 5
     planar = _select(rows, env_id=ev.PLANAR_ID)
@@ -97,7 +108,7 @@ def test_reduced_comparison_writes_the_files_and_the_expected_rows(reduced, caps
     assert all(r["residual_swing_tangential"] for r in tower)
     assert not any(r["residual_swing_tangential"] for r in planar)
     doc = json.loads((first / "results.json").read_text())
-    assert len(doc["rows"]) == len(rows)
+    assert len(doc["rows"]) == len(all_rows)
     assert doc["units"]["residual_swing"] == "rad"
     assert "base alone" in doc["policies"][ev.TOWER_ID]["unshaped"]
     summary = (first / "summary.md").read_text()
