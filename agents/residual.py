@@ -307,8 +307,10 @@ class ResidualShaping(gym.Wrapper):
             reward += w["effort"] * info["reward_terms"]["effort"]
             self._base = self.command.base_action(self._obs, False)
             if not (terminated or truncated) and not self.command.in_window:
-                terminated, truncated, info = self._advance()
-                terminated = True  # the window is over and the crane still
+                _, _, info = self._advance()
+                # the window is over and the crane still (or the env's time is up):
+                # the episode's outcome is decided, which is a termination here
+                terminated, truncated = True, False
         self._last_info = info
         if terminated or truncated:
             amp = self._swing(info)
