@@ -7,6 +7,8 @@ import math
 import gymnasium as gym
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 import crane_envs  # noqa: F401
 from baselines import shapers
@@ -126,3 +128,22 @@ def test_passes_the_env_checkers() -> None:
     check_env(gym.make(ID).unwrapped, skip_render_check=True)
     sb3 = pytest.importorskip("stable_baselines3.common.env_checker")
     sb3.check_env(ShaperDesignEnv(), warn=True)
+
+
+@given(
+    action=st.lists(
+        st.floats(allow_nan=False, allow_infinity=False, width=32), min_size=7, max_size=7
+    ),
+    frequency=st.floats(2.0, 8.0),
+    zeta=st.floats(0.0, 0.3),
+)
+def test_any_finite_action_gives_a_finite_unity_gain_shaper(action, frequency, zeta):
+    env = ShaperDesignEnv(n_impulses=4, damping_range=(0.0, 0.3))
+    env.reset(seed=0, options={"frequency": frequency, "damping_ratio": zeta})
+    _, reward, terminated, _, info = env.step(np.asarray(action, dtype=np.float32))
+    assert terminated and math.isfinite(reward)
+    amps, times = info["shaper"]["amplitudes"], info["shaper"]["times"]
+    assert sum(amps) == pytest.approx(1.0) and min(amps) >= 0.0
+    assert times[0] == 0.0 and bool(np.all(np.diff(times) >= 0.0))
+    assert times[-1] <= env.max_duration + 1e-9
+    assert 0.0 <= info["worst_vibration"] <= 1.0 + 1e-9
