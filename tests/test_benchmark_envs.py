@@ -602,3 +602,24 @@ def test_async_vector_env_runs_the_benchmark_envs():
             assert obs.shape[0] == 2 and np.all(np.isfinite(obs))
         finally:
             vec.close()
+
+
+def test_bench_accuracy_figures_are_small_against_the_closed_forms():
+    from crane_envs.bench import accuracy
+
+    for env_id in ("crane_envs/PlanarCrane-v0", "crane_envs/TowerCrane-v0"):
+        freq, drift = accuracy(env_id, duration=10.0)
+        # the frequency right to well under 0.1 %; the energy of a 10 deg swing
+        # drifts by a fraction of a percent over 10 s
+        assert abs(freq) < 1e-3 and abs(drift) < 5e-3, env_id
+    freq, drift = accuracy("crane_envs/TwoMassSpringDamper-v0", duration=10.0)
+    assert abs(freq) < 1e-3 and abs(drift) < 5e-3
+
+
+def test_bench_prints_a_markdown_table(capsys):
+    from crane_envs.bench import main
+
+    main(["--steps", "200", "--rounds", "1", "--envs", "crane_envs/PlanarCrane-v0"])
+    out = capsys.readouterr().out
+    assert "| PlanarCrane-v0 | " in out and "x) |" in out
+    assert "frequency error" in out and "peak Python memory" in out
