@@ -154,19 +154,26 @@ def _tower_swing(theta0: float, duration: float) -> tuple[float, float]:
     return err, e1 / e0 - 1.0
 
 
+def _free_deflection(
+    model: Any, physics_dt: float, q0: float, duration: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """Sample a spring model's deflection (m) at every physics step of a free vibration."""
+    n = round(duration / physics_dt)
+    q = np.empty(n + 1)
+    q[0] = q0
+    for i in range(n):
+        model.step(1)
+        q[i + 1] = model.deflection[0]
+    return np.arange(n + 1) * physics_dt, q
+
+
 def _two_mass_swing(q0: float, duration: float) -> tuple[float, float]:
     """Frequency error and energy drift of the two-mass-spring model (no damping)."""
     from crane_envs.physics.benchmark import TwoMassConfig, TwoMassModel
 
     cfg = TwoMassConfig()
     m = TwoMassModel(cfg, 0.0, (q0, 0.0))
-    n = round(duration / cfg.physics_dt)
-    q = np.empty(n + 1)
-    q[0] = q0
-    for i in range(n):
-        m.step(1)
-        q[i + 1] = m.deflection[0]
-    t = np.arange(n + 1) * cfg.physics_dt
+    t, q = _free_deflection(m, cfg.physics_dt, q0, duration)
     mu = cfg.mass1 * cfg.mass2 / (cfg.mass1 + cfg.mass2)
     omega = math.sqrt(cfg.stiffness / mu)
     err = _period(t, q) * omega / (2.0 * math.pi) - 1.0
@@ -181,13 +188,7 @@ def _beam_swing(q0: float, duration: float) -> tuple[float, float]:
 
     cfg = BeamSpringMassConfig()
     m = BeamSpringMassModel(cfg, 0.0, (q0, 0.0))
-    n = round(duration / cfg.physics_dt)
-    q = np.empty(n + 1)
-    q[0] = q0
-    for i in range(n):
-        m.step(1)
-        q[i + 1] = m.deflection[0]
-    t = np.arange(n + 1) * cfg.physics_dt
+    t, q = _free_deflection(m, cfg.physics_dt, q0, duration)
     omega = math.sqrt(cfg.stiffness / cfg.mass)
     err = _period(t, q) * omega / (2.0 * math.pi) - 1.0
     qe, qd = m.deflection
