@@ -709,7 +709,7 @@ def tower_policy_specs(ei_vtol: float = DEFAULT_EI_VTOL) -> dict[str, PolicySpec
 
 
 DEFAULT_POLICIES: dict[str, tuple[str, ...]] = {
-    PLANAR_ID: ("unshaped", "zv", "zvd", "ei", "um_zv"),
+    PLANAR_ID: ("unshaped", *_SINGLE_INPUT),
     TOWER_ID: ("unshaped", "zv", "mi_zv", "mi_zvd", "solver"),
 }
 """Policies of the default comparison, per env."""

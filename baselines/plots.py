@@ -296,17 +296,20 @@ def _plot_degrees(
     marker: str | None,
 ) -> None:
     """Draw ``label -> (x, angle in rad)`` lines in degrees, optionally on a floored log axis."""
-    for label, (x, rad) in lines.items():
+    for i, (label, (x, rad)) in enumerate(lines.items()):
         deg = np.degrees(np.asarray(rad, dtype=float))
         if log:
             deg = np.maximum(deg, floor_deg)
-        axis.plot(x, deg, marker=marker, label=label)
+        # the colour cycle has 10 colours: later lines are told apart by their style
+        style = ("-", "--", ":")[(i // 10) % 3]
+        axis.plot(x, deg, marker=marker, linestyle=style, label=label)
     if log:
         axis.set_yscale("log")
         axis.set_ylim(bottom=floor_deg)
     else:
         axis.set_ylim(bottom=0.0)
-    axis.legend()
+    many = len(lines) > 8
+    axis.legend(fontsize="small" if many else None, ncol=2 if many else 1)
 
 
 def plot_time_responses(
