@@ -20,6 +20,7 @@ Loading an agent unpickles parts of an SB3 archive: use trusted folders only.
 from __future__ import annotations
 
 import functools
+import math
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -194,9 +195,12 @@ def sweep_table(
     lines = [header, "|" + "---|" * (len(order) + 3)]
     for name in result.unique("policy"):
         rows = result.select(policy=name)
-        per = [_deg(rows.select(frequency_error=e).values("residual_swing").mean()) for e in order]
+        per = [
+            math.degrees(rows.select(frequency_error=e).values("residual_swing").mean())
+            for e in order
+        ]
         lines.append(
-            f"| `{name}` | {_deg(rows.values('residual_swing').mean()):.3f} | "
+            f"| `{name}` | {math.degrees(rows.values('residual_swing').mean()):.3f} | "
             + " | ".join(f"{v:.3f}" for v in per)
             + f" | {rows.values('move_time').mean():.2f} |"
         )
@@ -205,12 +209,6 @@ def sweep_table(
         f"(cable length), seeds 0..{seeds - 1} each; residual swing in degrees."
     )
     return note + "\n\n" + "\n".join(lines) + "\n"
-
-
-def _deg(x: float) -> float:
-    import math
-
-    return math.degrees(float(x))
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -42,10 +42,25 @@ import numpy as np
 from gymnasium import spaces
 from numpy.typing import NDArray
 
-__all__ = ["DEFAULT_REWARD", "ResidualCommand", "ResidualShaping", "build_base_policy"]
+__all__ = [
+    "DEFAULT_CORRECTION",
+    "DEFAULT_REWARD",
+    "ResidualCommand",
+    "ResidualShaping",
+    "build_base_policy",
+    "correction_settings",
+]
+
+DEFAULT_CORRECTION: dict[str, float] = {"scale": 0.25, "deadband": 0.01, "window": 0.3}
+"""Correction of a config's ``residual`` block where it gives none (fractions of top speed, s)."""
 
 DEFAULT_REWARD: dict[str, float] = {"swing": 1.0, "position": 10.0, "effort": 0.0}
 """Weights of :class:`ResidualShaping`'s reward (see its docstring)."""
+
+
+def correction_settings(block: Mapping[str, Any]) -> dict[str, float]:
+    """Return a ``residual`` block's ``scale``, ``deadband`` and ``window``, defaults filled in."""
+    return {k: float(block.get(k, v)) for k, v in DEFAULT_CORRECTION.items()}
 
 
 def build_base_policy(env_id: str, name: str, env: Any) -> Any:
@@ -232,9 +247,9 @@ class ResidualShaping(gym.Wrapper):
         env: gym.Env,
         base: Any,
         *,
-        scale: float = 0.25,
-        deadband: float = 0.01,
-        window: float = 0.3,
+        scale: float = DEFAULT_CORRECTION["scale"],
+        deadband: float = DEFAULT_CORRECTION["deadband"],
+        window: float = DEFAULT_CORRECTION["window"],
         reward: Mapping[str, float] | None = None,
     ) -> None:
         super().__init__(env)

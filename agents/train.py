@@ -106,8 +106,10 @@ def _env_kwargs(env_kwargs: Mapping[str, Any]) -> dict[str, Any]:
     return {k: tuple(v) if isinstance(v, list) else v for k, v in env_kwargs.items()}
 
 
-def residual_base(env_id: str, env_kwargs: Mapping[str, Any], residual: Mapping[str, Any]) -> Any:
-    """Build a residual agent's base policy on the nominal env of ``env_kwargs``."""
+def residual_base(
+    env_id: str, env_kwargs: Mapping[str, Any], residual: Mapping[str, Any], env: Any = None
+) -> Any:
+    """Build a residual agent's base policy on the nominal ``env`` (default: of ``env_kwargs``)."""
     import gymnasium as gym
 
     import crane_envs  # noqa: F401  (registers the ids)
@@ -118,6 +120,8 @@ def residual_base(env_id: str, env_kwargs: Mapping[str, Any], residual: Mapping[
         raise ValueError(f"residual has unknown keys {unknown}; known: {list(RESIDUAL_KEYS)}")
     if "base" not in residual:
         raise ValueError("residual needs 'base', the baseline policy to correct (e.g. zvd)")
+    if env is not None:
+        return build_base_policy(env_id, str(residual["base"]), env)
     nominal = gym.make(env_id, **_env_kwargs(env_kwargs))
     try:
         return build_base_policy(env_id, str(residual["base"]), nominal)
@@ -150,31 +154,22 @@ def make_env(
         env = gym.make(env_id, **kwargs)
     if not residual:
         return env
-    from agents.residual import ResidualShaping
+    from agents.residual import ResidualShaping, correction_settings
 
     base = residual_base(env_id, kwargs, residual)
     return ResidualShaping(
-        env,
-        base,
-        scale=float(residual.get("scale", 0.25)),
-        deadband=float(residual.get("deadband", 0.01)),
-        window=float(residual.get("window", 0.3)),
-        reward=residual.get("reward"),
+        env, base, **correction_settings(residual), reward=residual.get("reward")
     )
 
 
 def residual_swing_callback(
-    eval_env: Any,
-    eval_freq: int,
-    n_episodes: int,
-    seed: int,
-    normalize: Any = None,
-    as_policy: Any = None,
+    eval_env: Any, eval_freq: int, n_episodes: int, seed: int, policy: Any = None
 ) -> Any:
     """Return an SB3 callback logging :func:`evaluate_model`'s figures (``eval/...``).
 
-    ``as_policy(model)``, if given, makes the policy evaluated from the model
-    (a residual agent's :class:`Agent`).
+    ``policy`` is what is evaluated (default the model being trained); pass
+    the model's :class:`Agent` (:func:`policy_from_model`) for normalized
+    observations or a residual agent.
     """
     _require_train_extra()
     from stable_baselines3.common.callbacks import BaseCallback
@@ -188,8 +183,8 @@ def residual_swing_callback(
 
         def _on_step(self) -> bool:
             if self.n_calls % eval_freq == 0:
-                policy = self.model if as_policy is None else as_policy(self.model)
-                result = evaluate_model(policy, eval_env, n_episodes, seed, normalize)
+                evaluated = self.model if policy is None else policy
+                result = evaluate_model(evaluated, eval_env, n_episodes, seed)
                 for key, value in result.items():
                     self.logger.record(f"eval/{key}", value)
                 self.history.append({"timesteps": float(self.num_timesteps), **result})
@@ -253,15 +248,6 @@ def _vecnormalize_beside(checkpoint: Path) -> Path | None:
     return beside if beside.is_file() else None
 
 
-def _frozen_normalizer(vec_env: Any) -> Any:
-    """Normalize single observations with the env's current statistics (no update)."""
-
-    def normalize(obs: Any) -> Any:
-        return vec_env.normalize_obs(obs)
-
-    return normalize
-
-
 def load_agent(run_dir: str | Path, env: Any = None) -> Any:
     """Load a trained agent as a policy with SB3's ``predict`` on the env's raw observations.
 
@@ -318,19 +304,13 @@ def policy_from_model(
         import gymnasium as gym
 
         import crane_envs  # noqa: F401  (registers the ids)
-        from agents.residual import ResidualCommand, build_base_policy
+        from agents.residual import ResidualCommand, correction_settings
 
         nominal = env
         if nominal is None:
             nominal = gym.make(config["env_id"], **_env_kwargs(config.get("env_kwargs") or {}))
-        base = build_base_policy(config["env_id"], str(residual["base"]), nominal)
-        command = ResidualCommand.for_env(
-            base,
-            nominal,
-            float(residual.get("scale", 0.25)),
-            float(residual.get("deadband", 0.01)),
-            float(residual.get("window", 0.3)),
-        )
+        base = residual_base(config["env_id"], {}, residual, nominal)
+        command = ResidualCommand.for_env(base, nominal, **correction_settings(residual))
         if env is None:
             nominal.close()
     return Agent(model, dict(config), stats, command)
@@ -492,7 +472,7 @@ def train(
         wrapper_class=Monitor,
     )
     # evaluated on full episodes of the band it trains on (fixed seeds draw the same
-    # plants each time); a residual agent through its Agent, as it is loaded
+    # plants each time)
     eval_env = make_env(env_id, merged_env_kwargs, randomize)
     normalize = bool(config.get("normalize", False))
     if normalize:
@@ -510,25 +490,12 @@ def train(
         model = cls.load(str(resume), env=vec_env, tensorboard_log=str(run_dir / "tb"))
     else:
         model = cls(policy, vec_env, seed=seed, tensorboard_log=str(run_dir / "tb"), **algo_kwargs)
-    obs_transform = _frozen_normalizer(vec_env) if normalize else None
-    as_policy = None
-    if residual:
-        live_stats = vec_env if normalize else None
-        obs_transform = None
-        live = policy_from_model(model, {**config, "env_id": env_id}, live_stats)
-
-        def as_policy(m: Any) -> Any:
-            live.model = m
-            return live
-
+    # the policy as load_agent will return it: the normalization's current
+    # statistics (no update) and, for a residual agent, its base command
+    live = policy_from_model(model, {**config, "env_id": env_id}, vec_env if normalize else None)
     per_call = max(n_envs, 1)
     evaluation_cb = residual_swing_callback(
-        eval_env,
-        max(eval_freq // per_call, 1),
-        eval_episodes,
-        seed + 10_000,
-        obs_transform,
-        as_policy,
+        eval_env, max(eval_freq // per_call, 1), eval_episodes, seed + 10_000, live
     )
     checkpoints = CheckpointCallback(
         save_freq=max(checkpoint_freq // per_call, 1),
@@ -551,8 +518,7 @@ def train(
     model.save(str(model_path))
     if normalize:
         vec_env.save(str(run_dir / VECNORMALIZE))
-    final_policy = model if as_policy is None else as_policy(model)
-    evaluation = evaluate_model(final_policy, eval_env, eval_episodes, seed + 10_000, obs_transform)
+    evaluation = evaluate_model(live, eval_env, eval_episodes, seed + 10_000)
     evaluation["timesteps"] = float(model.num_timesteps)
     evaluation["train_seconds"] = seconds
     import yaml
