@@ -100,7 +100,8 @@ def _add_compare_arguments(parser: argparse.ArgumentParser) -> None:
         f"that offer it. Allowed: {', '.join(all_policies)}. Default: planar "
         f"{','.join(ev.DEFAULT_POLICIES[ev.PLANAR_ID])}; tower "
         f"{','.join(ev.DEFAULT_POLICIES[ev.TOWER_ID])} (on the tower, unshaped is the "
-        "base alone, zv/zvd/... shape the base, mi_zv/solver slew the jib to compensate)",
+        "base alone, zv/zvd/... shape the base, mi_zv/solver/robust_slew slew the jib to "
+        "compensate)",
     )
     parser.add_argument(
         "--scenarios",

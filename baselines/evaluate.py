@@ -57,6 +57,7 @@ from baselines.policies import (
     make_policy,
     mi_zv_policy,
     mi_zvd_policy,
+    robust_slew_policy,
 )
 from baselines.shapers import SHAPERS
 
@@ -705,12 +706,20 @@ def tower_policy_specs(ei_vtol: float = DEFAULT_EI_VTOL) -> dict[str, PolicySpec
         TOWER_ID,
         "general multi-input solver: the base unshaped, the shortest jib compensation",
     )
+    specs["robust_slew"] = PolicySpec(
+        "robust_slew",
+        robust_slew_policy,
+        {"actuated": ("slew",)},
+        TOWER_ID,
+        "robust slew: the base unshaped, the jib's sequence designed over ±20 % on the "
+        "jib's exact kinematics (centripetal included)",
+    )
     return specs
 
 
 DEFAULT_POLICIES: dict[str, tuple[str, ...]] = {
     PLANAR_ID: ("unshaped", *_SINGLE_INPUT),
-    TOWER_ID: ("unshaped", "zv", "mi_zv", "mi_zvd", "solver"),
+    TOWER_ID: ("unshaped", "zv", "mi_zv", "mi_zvd", "solver", "robust_slew"),
 }
 """Policies of the default comparison, per env."""
 

@@ -62,6 +62,7 @@ __all__ = [
     "make_policy",
     "mi_zv_policy",
     "mi_zvd_policy",
+    "robust_slew_policy",
     "shaper_policy",
     "unshaped_policy",
 ]
@@ -506,6 +507,70 @@ def general_solver_policy(
     return ShapedCommandPolicy(env, routes, "solver", shapers=solution, shape=shape)
 
 
+def robust_slew_policy(
+    env: Any,
+    *,
+    band: float = 0.2,
+    periods: float = 1.5,
+    shape: str = "motion",
+) -> ShapedCommandPolicy:
+    """Tower crane: the base unshaped, the jib slews a robust compensation (:mod:`baselines.slew`).
+
+    The slew's sequence (:func:`baselines.slew.slew_compensation`) is designed
+    on the jib's exact kinematics, centripetal acceleration included, for the
+    nominal swing frequency ``±band``, the base's top speed and acceleration
+    and the slew drive's limits; it is applied to the base's motion along
+    the jib's tangent (the base must travel perpendicular to the jib).
+
+    Parameters
+    ----------
+    env : gymnasium.Env
+        The nominal tower crane; ``slew`` must be actuated and ``base_direction``
+        ``"perpendicular"``.
+    band : float
+        Relative frequency band of the design, in (0, 0.9).
+    periods : float
+        Length of the slew's sequence in nominal periods, in (0, 10].
+    shape : {"motion", "command"}
+        What is shaped (see :class:`ShapedCommandPolicy`).
+    """
+    from baselines.slew import slew_compensation
+
+    u = _unwrapped(env)
+    _check_inputs(env, ["base_x", "base_y", "slew"], "robust_slew")
+    if getattr(u, "base_direction", None) != "perpendicular":
+        raise ValueError(
+            "robust_slew compensates a base move across the jib; create the env with "
+            f"base_direction='perpendicular' (it has {getattr(u, 'base_direction', None)!r})"
+        )
+    cfg = u.config
+    model = u.modal_model()
+    gains = np.abs(np.asarray(model.input_gains)[:, model.input_index("base_y")])
+    frequency = float(np.asarray(model.frequencies)[int(np.argmax(gains))])
+    base, slew = u.drive_specs["base_y"], u.drive_specs["slew"]
+    inf = math.inf
+    design = slew_compensation(
+        frequency,
+        float(cfg.trolley_radius),
+        float(base.max_speed),
+        inf if base.ideal else float(base.max_acceleration),
+        float(slew.max_speed),
+        inf if slew.ideal else float(slew.max_acceleration),
+        band=band,
+        periods=periods,
+        control_dt=float(u.control_dt),
+        gravity=float(cfg.gravity),
+    )
+    # the base's velocity along the jib's tangent (-sin psi0, cos psi0)
+    psi0 = float(cfg.slew_angle)
+    routes: dict[str, Shaper] = {}
+    for source, factor in (("base_x", -math.sin(psi0)), ("base_y", math.cos(psi0))):
+        if abs(factor) > 1e-12:
+            seq = design.shaper
+            routes[source] = Shaper(seq.amplitudes * factor, seq.times)
+    return ShapedCommandPolicy(env, {"slew": routes}, "robust_slew", shapers=design, shape=shape)
+
+
 def _by_name(name: str) -> Any:
     def build(env: Any, **kwargs: Any) -> ShapedCommandPolicy:
         return shaper_policy(env, name, **kwargs)
@@ -520,6 +585,7 @@ POLICIES: dict[str, Any] = {
     "mi_zv": mi_zv_policy,
     "mi_zvd": mi_zvd_policy,
     "solver": general_solver_policy,
+    "robust_slew": robust_slew_policy,
 }
 """Policy builders by name: ``POLICIES[name](env, **kwargs)``."""
 
