@@ -158,9 +158,10 @@ def sweep_table(
 
     Every run must be an agent of the same crane env; each runs on the drive
     it was trained for, with the same scenarios (seeds 0..``seeds``-1) as
-    the baselines (default: ``zvd`` on the planar crane, ``mi_zv`` and
-    ``mi_zvd`` on the tower crane). Columns: mean residual swing over every
-    scenario (deg), its value at each frequency error, and the mean move time (s).
+    the baselines (default: ``zvd`` on the planar crane, ``mi_zv``,
+    ``mi_zvd`` and ``robust_slew`` on the tower crane). Columns: mean
+    residual swing over every scenario (deg), its value at each frequency
+    error, and the mean move time (s).
     """
     from baselines.evaluate import DRIVES, evaluate, frequency_scenarios, nominal_scenarios
     from baselines.evaluate import policy_specs as baseline_specs
@@ -178,7 +179,7 @@ def sweep_table(
     (drive,) = drives
     table = baseline_specs(env_id)
     names = baselines if baselines is not None else (
-        ("zvd",) if env_id == PLANAR_ID else ("mi_zv", "mi_zvd")
+        ("zvd",) if env_id == PLANAR_ID else ("mi_zv", "mi_zvd", "robust_slew")
     )  # fmt: skip
     kwargs = DRIVES[drive]
     scenarios = nominal_scenarios(env_id, seeds, env_kwargs=kwargs) + frequency_scenarios(

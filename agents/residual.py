@@ -1,7 +1,7 @@
 r"""Residual learned shapers: an analytical shaper's command plus a learned feedback correction.
 
 A *residual* agent drives the same inputs as a baseline policy of
-:mod:`baselines.evaluate` (``zvd`` on the planar crane, ``mi_zv`` on the tower
+:mod:`baselines.evaluate` (``zvd`` on the planar crane, ``robust_slew`` on the tower
 crane), designed on the **nominal** model. Once the baseline's command has
 ended, the agent sees the swing it left (the plant may differ from the
 model) and has a correction ``window`` of a few tenths of a second (planar)

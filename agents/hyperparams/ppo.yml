@@ -36,7 +36,7 @@ crane_envs/TowerCrane-v0:
   n_steps: 1024
   gamma: 0.99
   learning_rate: 0.0001
-  residual: {base: mi_zv, scale: 0.1, deadband: 0.01, window: 3.0, reward: {position: 2.0}}
+  residual: {base: robust_slew, scale: 0.2, deadband: 0.01, window: 1.5, reward: {position: 2.0}}
   policy_kwargs: {net_arch: [64, 64], log_std_init: -1.5}
 
 crane_envs/ShaperDesign-v0:

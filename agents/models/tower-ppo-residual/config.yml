@@ -25,11 +25,11 @@ randomize:
   - -0.2
   - 0.2
 residual:
-  base: mi_zv
+  base: robust_slew
   deadband: 0.01
   reward:
     position: 2.0
-  scale: 0.1
-  window: 3.0
+  scale: 0.2
+  window: 1.5
 seed: 0
 threads: 1
