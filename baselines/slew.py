@@ -91,6 +91,8 @@ class SlewDesign:
         peak_rate: float,
         peak_acceleration: float,
     ) -> None:
+        for array in (frequencies, start_swing, stop_swing):
+            array.setflags(write=False)  # designs are cached and shared
         self.shaper = shaper
         self.frequencies = frequencies
         self.start_swing = start_swing
@@ -185,8 +187,8 @@ def slew_compensation(
     n_frequencies : int
         Design frequencies across the band, >= 2.
     regularization : float
-        Weight of the amplitudes' norm (1/m), >= 0: smaller cancels more and
-        slews harder.
+        Weight of the amplitudes' norm (m: the residuals are angles, the
+        amplitudes rad/m), >= 0: smaller cancels more and slews harder.
     limit_fraction : float
         Fraction of the slew's speed and acceleration limits the design may
         use, in (0, 1].
