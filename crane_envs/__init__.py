@@ -17,10 +17,12 @@ __all__ = ["ModalModel"]
 register(
     id="crane_envs/PlanarCrane-v0",
     entry_point="crane_envs.envs.planar:PlanarCraneEnv",
+    vector_entry_point="crane_envs.envs.planar:PlanarCraneVectorEnv",
 )
 register(
     id="crane_envs/TowerCrane-v0",
     entry_point="crane_envs.envs.tower:TowerCraneEnv",
+    vector_entry_point="crane_envs.envs.tower:TowerCraneVectorEnv",
 )
 register(
     id="crane_envs/TwoMassSpringDamper-v0",

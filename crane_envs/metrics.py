@@ -34,22 +34,33 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 __all__ = [
     "EpisodeRecorder",
+    "episode_metrics",
     "modal_amplitude",
     "residual_swing",
     "swing_amplitude",
     "swing_amplitude_scalar",
+    "swing_cosine",
 ]
+
+
+def swing_cosine(cos_theta: Any, theta_dot: Any, length: Any, g: float) -> Any:
+    r"""Return :math:`\cos A = \cos\theta - l\dot\theta^2/(2g)` of the swing amplitude A.
+
+    Plain arithmetic, for floats or arrays alike (the single and the vector envs).
+    """
+    return cos_theta - length * theta_dot * theta_dot / (2.0 * g)
 
 
 def swing_amplitude_scalar(theta: float, theta_dot: float, length: float, g: float) -> float:
     """Return the energy-equivalent swing amplitude (rad) of one state (:func:`swing_amplitude`)."""
-    c = math.cos(theta) - length * theta_dot * theta_dot / (2.0 * g)
+    c = swing_cosine(math.cos(theta), theta_dot, length, g)
     if c <= -1.0:
         return math.pi
     return math.acos(c) if c < 1.0 else 0.0
@@ -199,29 +210,63 @@ class EpisodeRecorder:
         termination_reason : str or None
             Why the episode ended early, if it did.
         """
-        if not self.times:
-            raise ValueError("no samples recorded")
-        residual, move_time, completed = residual_swing(self.times, self.amplitudes, self.at_rest)
-        amp = np.asarray(self.amplitudes)
-        above = np.flatnonzero(amp > self.settle_tolerance)
-        settling = 0.0 if above.size == 0 else float(self.times[int(above[-1])])
-        per_mode: dict[str, float] = {}
-        if self.mode_names:
-            table = np.asarray(self.modes)
-            for j, name in enumerate(self.mode_names):
-                res, _, _ = residual_swing(self.times, table[:, j], self.at_rest)
-                per_mode[f"residual_swing_{name}"] = res
-                per_mode[f"peak_swing_{name}"] = float(np.max(table[:, j]))
-        return {
-            "residual_swing": residual,
-            "peak_swing": float(amp.max()),
-            "move_time": move_time,
-            "move_completed": completed,
-            "settling_time": settling,
-            "settled": bool(amp[-1] <= self.settle_tolerance),
-            "final_position_error": float(final_position_error),
-            "effort": float(effort),
-            "clipped_steps": self.clipped_steps,
-            "terminated_early": termination_reason is not None,
-            **per_mode,
-        }
+        return episode_metrics(
+            self.times,
+            self.amplitudes,
+            self.at_rest,
+            self.settle_tolerance,
+            self.mode_names,
+            self.modes,
+            self.clipped_steps,
+            final_position_error,
+            effort,
+            termination_reason,
+        )
+
+
+def episode_metrics(
+    times: ArrayLike,
+    amplitudes: ArrayLike,
+    at_rest: ArrayLike,
+    settle_tolerance: float,
+    mode_names: tuple[str, ...],
+    modes: ArrayLike,
+    clipped_steps: int,
+    final_position_error: float,
+    effort: float,
+    termination_reason: str | None,
+) -> dict:
+    """Return the ``episode_metrics`` dict of one episode's samples (see :class:`EpisodeRecorder`).
+
+    ``times`` (s), ``amplitudes`` (rad) and ``at_rest`` hold one sample per
+    control step, ``modes`` one row of mode amplitudes per sample (ignored
+    without ``mode_names``); lists or arrays alike (the vector envs pass
+    arrays).
+    """
+    t = np.asarray(times, dtype=float)
+    if t.size == 0:
+        raise ValueError("no samples recorded")
+    residual, move_time, completed = residual_swing(t, amplitudes, at_rest)
+    amp = np.asarray(amplitudes, dtype=float)
+    above = np.flatnonzero(amp > settle_tolerance)
+    settling = 0.0 if above.size == 0 else float(t[int(above[-1])])
+    per_mode: dict[str, float] = {}
+    if mode_names:
+        table = np.asarray(modes, dtype=float)
+        for j, name in enumerate(mode_names):
+            res, _, _ = residual_swing(t, table[:, j], at_rest)
+            per_mode[f"residual_swing_{name}"] = res
+            per_mode[f"peak_swing_{name}"] = float(np.max(table[:, j]))
+    return {
+        "residual_swing": residual,
+        "peak_swing": float(amp.max()),
+        "move_time": move_time,
+        "move_completed": completed,
+        "settling_time": settling,
+        "settled": bool(amp[-1] <= settle_tolerance),
+        "final_position_error": float(final_position_error),
+        "effort": float(effort),
+        "clipped_steps": int(clipped_steps),
+        "terminated_early": termination_reason is not None,
+        **per_mode,
+    }

@@ -9,13 +9,21 @@ from typing import Any
 import numpy as np
 
 from crane_envs.envs.base import CraneEnv, PulseReference
-from crane_envs.metrics import swing_amplitude_scalar
+from crane_envs.envs.vector import CraneVectorEnv
+from crane_envs.metrics import swing_amplitude_scalar, swing_cosine
 from crane_envs.modal import ModalModel
 from crane_envs.physics.checks import MAX_POSITION, interval, real
 from crane_envs.physics.drives import drive_spec
-from crane_envs.physics.planar import PlanarCraneConfig, PlanarCraneModel
+from crane_envs.physics.planar import (
+    PlanarCraneBatch,
+    PlanarCraneConfig,
+    PlanarCraneModel,
+    map_float,
+    modal_decomposition,
+    mode_amplitudes,
+)
 
-__all__ = ["PlanarCraneEnv"]
+__all__ = ["PlanarCraneEnv", "PlanarCraneVectorEnv"]
 
 
 def _range(
@@ -346,9 +354,7 @@ class PlanarCraneEnv(CraneEnv):
         assert self.model is not None
         angles, rates = self._links
         mm, phi_inv = self._modal()
-        eta = phi_inv @ np.asarray(angles)
-        eta_dot = phi_inv @ np.asarray(rates)
-        return np.sqrt(eta**2 + (eta_dot / mm.frequencies) ** 2)
+        return mode_amplitudes(mm, phi_inv, angles, rates)
 
     def _mode_swings(self) -> tuple[float, ...]:
         if self._n_links == 1:
@@ -419,3 +425,102 @@ class PlanarCraneEnv(CraneEnv):
             else self.config.cable_length
             + (self.config.rigging_length if self._n_links == 2 else 0.0),
         }
+
+
+def swing_amplitudes(theta: np.ndarray, theta_dot: np.ndarray, length: Any, g: float) -> np.ndarray:
+    """:func:`~crane_envs.metrics.swing_amplitude_scalar` of every crane (rad), bit for bit."""
+    c = swing_cosine(np.cos(theta), theta_dot, length, g)
+    if c.min() > -1.0 and c.max() < 1.0:  # the common case: no branch of the scalar's taken
+        return map_float(math.acos, c)
+    acos = map_float(math.acos, np.minimum(np.maximum(c, -1.0), 1.0))
+    return np.where(c <= -1.0, math.pi, np.where(c < 1.0, acos, 0.0))
+
+
+class PlanarCraneVectorEnv(CraneVectorEnv):
+    """Native vector env of ``crane_envs/PlanarCrane-v0``: ``num_envs`` cranes in one space.
+
+    ``gymnasium.make_vec("crane_envs/PlanarCrane-v0", num_envs=N,
+    vectorization_mode="vector_entry_point", **kwargs)`` builds it; ``kwargs``
+    are :class:`PlanarCraneEnv`'s, and crane ``i`` follows exactly the single
+    env of the same arguments and seed (see :mod:`crane_envs.envs.vector`).
+    Observations, actions, rewards and infos are those of the env card,
+    batched over the cranes.
+    """
+
+    env_class = PlanarCraneEnv
+
+    def _make_physics(self) -> PlanarCraneBatch:
+        n = self.num_envs
+        self._suspension_target = np.zeros(n)
+        self._links: tuple[list[np.ndarray], list[np.ndarray]] = ([], [])
+        self._modal_cache: list[tuple[float, ModalModel, np.ndarray] | None] = [None] * n
+        return PlanarCraneBatch(self.config, n)
+
+    def _load_family(self, i: int, env: Any) -> None:
+        self._suspension_target[i] = env._suspension_target
+
+    def _after_physics(self) -> None:
+        self._links = self.physics.link_state()
+
+    def _observation_columns(self) -> list[Any]:
+        phys = self.physics
+        cols: list[Any] = []
+        for j, d in enumerate(phys.drives):
+            cols += [self._targets[j] - d.position, d.velocity, self._ref_now[j]]
+        angles, rates = self._links
+        cols += angles
+        cols += rates
+        t0 = self._time
+        cols += [phys.cable_length, t0, np.maximum(self._reference_duration - t0, 0.0)]
+        cols += list(self._last_action)
+        return cols
+
+    def _mode_table(self) -> np.ndarray:
+        """Mode amplitudes of the double pendulum, shape (2, num_envs) (crane by crane)."""
+        angles, rates = self._links
+        lengths = np.broadcast_to(self.physics.cable_length, (self.num_envs,)).tolist()
+        a0, a1, r0, r1 = (x.tolist() for x in (*angles, *rates))
+        out = np.empty((2, self.num_envs))
+        for i, length in enumerate(lengths):
+            cache = self._modal_cache[i]
+            if cache is None or cache[0] != length:
+                mm, shapes = modal_decomposition(self.config, length)
+                cache = (length, mm, np.linalg.inv(shapes))
+                self._modal_cache[i] = cache
+            out[:, i] = mode_amplitudes(cache[1], cache[2], [a0[i], a1[i]], [r0[i], r1[i]])
+        return out
+
+    def _swing(self) -> np.ndarray:
+        if self.config.double_pendulum:
+            self._modes_now = self._mode_table()
+            return np.maximum(self._modes_now[0], self._modes_now[1])
+        angles, rates = self._links
+        return swing_amplitudes(angles[0], rates[0], self.physics.cable_length, self.config.gravity)
+
+    def _mode_swings(self) -> np.ndarray | None:
+        return self._modes_now if self.config.double_pendulum else None
+
+    def _termination(self) -> tuple[np.ndarray, list[str | None] | None]:
+        limit = 0.5 * math.pi
+        angles = self._links[0]
+        over = np.abs(angles[0]) > limit
+        for a in angles[1:]:
+            over |= np.abs(a) > limit
+        sx = self.physics.suspension_x
+        lo, hi = self.config.rail_limits
+        rail = (sx < lo) | (sx > hi)  # not lo <= sx <= hi (sx is finite)
+        terminated = over | rail
+        if not terminated.any():
+            return terminated, None
+        reasons: list[str | None] = [
+            "swing_limit" if o else ("rail_end" if r else None)
+            for o, r in zip(over.tolist(), rail.tolist(), strict=True)
+        ]
+        return terminated, reasons
+
+    def _position_error(self) -> np.ndarray:
+        phys = self.physics
+        err = phys.suspension_x - self._suspension_target
+        if self.config.hoist:
+            err = map_float(math.hypot, err, phys.cable_length - self._targets[-1])
+        return np.abs(err)

@@ -24,9 +24,46 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
+import numpy as np
+from numpy.typing import NDArray
+
 from crane_envs.physics.checks import ACCELERATION_RANGE, SPEED_RANGE, flag, real
 
-__all__ = ["Drive", "DriveSpec", "drive_spec"]
+__all__ = ["Drive", "DriveBatch", "DriveSpec", "drive_spec"]
+
+
+# The formulas of the drive model, shared by :class:`Drive` (floats) and
+# :class:`DriveBatch` (numpy arrays over many cranes): arithmetic only, so both
+# give the same result bit for bit.
+def lag_fraction(dt: float, time_constant: float) -> float:
+    """Fraction of the gap to the command a lagged drive closes in one substep of ``dt`` s."""
+    return 1.0 - math.exp(-dt / time_constant)
+
+
+def substep_position(x: Any, v0: Any, v1: Any, dt: float) -> Any:
+    """Position (m or rad) after a substep of constant acceleration from ``v0`` to ``v1``."""
+    return x + 0.5 * (v0 + v1) * dt
+
+
+def ramp_position(x: Any, v0: Any, a: Any, n: int, dt: float) -> Any:
+    """Position after ``n`` substeps at constant acceleration ``a`` from velocity ``v0``."""
+    return x + (v0 * n + 0.5 * a * n * n * dt) * dt
+
+
+def cruise_position(x: Any, cmd: Any, n: int, dt: float) -> Any:
+    """Position after ``n`` substeps at the constant velocity ``cmd``."""
+    return x + cmd * n * dt
+
+
+def ramp_velocity(v0: Any, a: Any, k: Any, dt: float) -> Any:
+    """Velocity after ``k`` substeps at constant acceleration ``a`` from ``v0``."""
+    return v0 + a * k * dt
+
+
+def ramp_cruise_position(x: Any, v0: Any, a: Any, k: Any, n: int, cmd: Any, dt: float) -> Any:
+    """Position after ``k`` substeps at ``a``, one reaching ``cmd``, the rest at ``cmd``."""
+    v_k = ramp_velocity(v0, a, k, dt)
+    return x + (v0 + 0.5 * a * k * dt) * k * dt + 0.5 * (v_k + cmd) * dt + cmd * (n - k - 1) * dt
 
 
 @dataclass(frozen=True)
@@ -178,14 +215,14 @@ class Drive:
         else:
             target = cmd
             if spec.time_constant > 0.0:
-                target = v0 + (cmd - v0) * (1.0 - math.exp(-dt / spec.time_constant))
+                target = v0 + (cmd - v0) * lag_fraction(dt, spec.time_constant)
                 # the exponential approach never ends; snap once within 1e-6 of max_speed
                 if abs(target - cmd) < 1e-6 * spec.max_speed:
                     target = cmd
             dv_max = spec.max_acceleration * dt
             v1 = v0 + min(max(target - v0, -dv_max), dv_max)
         acc = (v1 - v0) / dt
-        x = self.position + 0.5 * (v0 + v1) * dt
+        x = substep_position(self.position, v0, v1, dt)
         self.velocity_variation += abs(jump) + abs(v1 - v0)
         if x > self.upper or x < self.lower:
             # end stop: the drive moves on at v0 for this substep, lands on the
@@ -215,7 +252,7 @@ class Drive:
             if (x0 >= self.upper and cmd > 0.0) or (x0 <= self.lower and cmd < 0.0):
                 cmd = 0.0
             if spec.ideal:
-                x = x0 + cmd * dt
+                x = cruise_position(x0, cmd, 1, dt)
                 if self.lower <= x <= self.upper:
                     self.velocity_variation += abs(cmd - v0)
                     self.position, self.velocity, self.acceleration = x, cmd, 0.0
@@ -228,7 +265,7 @@ class Drive:
                 elif dv < -dv_max:
                     dv = -dv_max
                 v1 = v0 + dv
-                x = x0 + 0.5 * (v0 + v1) * dt
+                x = substep_position(x0, v0, v1, dt)
                 if self.lower <= x <= self.upper:
                     acc = (v1 - v0) / dt
                     self.velocity_variation += abs(v1 - v0)
@@ -243,7 +280,7 @@ class Drive:
             if spec.ideal or v0 == cmd:
                 jumps[0] = cmd - v0
                 accels = [0.0] * n
-                x = self.position + cmd * n * dt
+                x = cruise_position(self.position, cmd, n, dt)
                 v1 = cmd
             else:
                 dv_max = spec.max_acceleration * dt
@@ -252,18 +289,12 @@ class Drive:
                 k = int(abs(gap) / dv_max)
                 if k >= n:
                     accels = [a_max] * n
-                    v1 = v0 + a_max * n * dt
-                    x = self.position + (v0 * n + 0.5 * a_max * n * n * dt) * dt
+                    v1 = ramp_velocity(v0, a_max, n, dt)
+                    x = ramp_position(self.position, v0, a_max, n, dt)
                 else:
                     partial = (gap - a_max * k * dt) / dt
                     accels = [a_max] * k + [partial] + [0.0] * (n - k - 1)
-                    v_k = v0 + a_max * k * dt
-                    x = (
-                        self.position
-                        + (v0 + 0.5 * a_max * k * dt) * k * dt
-                        + 0.5 * (v_k + cmd) * dt
-                        + cmd * (n - k - 1) * dt
-                    )
+                    x = ramp_cruise_position(self.position, v0, a_max, k, n, cmd, dt)
                     v1 = cmd
             if self.lower <= x <= self.upper:
                 self.velocity_variation += abs(v1 - v0)
@@ -278,3 +309,189 @@ class Drive:
     def is_still(self) -> bool:
         """True when the drive's velocity is zero (and no end-stop jump is pending)."""
         return self.velocity == 0.0 and self._pending_jump == 0.0
+
+
+_Array = NDArray[np.float64]
+
+
+class DriveBatch:
+    """``n`` drives of one spec (one per crane of a vector env), their state as arrays.
+
+    Follows :class:`Drive` exactly, crane by crane: :meth:`profile` takes the
+    same closed form where :meth:`Drive.profile` does and the substep-by-substep
+    :meth:`Drive.advance` elsewhere, with the same formulas (the module's
+    shared functions), so each crane's drive moves bit for bit as a
+    :class:`Drive` would.
+
+    Parameters
+    ----------
+    spec : DriveSpec
+        The drives' limits (shared).
+    n : int
+        Number of drives.
+    lower, upper : float
+        Position limits (m or rad), shared.
+
+    Attributes
+    ----------
+    position, velocity, command, velocity_variation, pending_jump : ndarray, shape (n,)
+        As the :class:`Drive` attributes of the same names (``pending_jump``:
+        ``Drive._pending_jump``).
+    """
+
+    def __init__(
+        self, spec: DriveSpec, n: int, lower: float = -math.inf, upper: float = math.inf
+    ) -> None:
+        self.spec = spec
+        self.n = int(n)
+        self.lower = float(lower)
+        self.upper = float(upper)
+        self._bounded = math.isfinite(self.lower) or math.isfinite(self.upper)
+        self.position = np.zeros(self.n)
+        self.velocity = np.zeros(self.n)
+        self.command = np.zeros(self.n)
+        self.velocity_variation = np.zeros(self.n)
+        self.pending_jump = np.zeros(self.n)
+        self.jumped = False
+        """Whether the last :meth:`profile` had a nonzero jump (an ideal drive, an end stop)."""
+
+    def load(self, i: int, drive: Drive) -> None:
+        """Copy the state of ``drive`` (a fresh crane's) into slot ``i``."""
+        self.position[i] = drive.position
+        self.velocity[i] = drive.velocity
+        self.command[i] = drive.command
+        self.velocity_variation[i] = drive.velocity_variation
+        self.pending_jump[i] = drive._pending_jump
+
+    def set_commands(self, velocity: _Array) -> None:
+        """Set the velocity commands (m/s or rad/s), clipped to ``max_speed``."""
+        vmax = self.spec.max_speed
+        np.minimum(np.maximum(velocity, -vmax), vmax, out=self.command)
+
+    def still(self) -> NDArray[np.bool_]:
+        """Whether each drive's velocity is zero with no end-stop jump pending."""
+        return (self.velocity == 0.0) & (self.pending_jump == 0.0)
+
+    def _effective_command(self, position: _Array, command: _Array) -> _Array:
+        if not self._bounded:
+            return command
+        blocked = ((position >= self.upper) & (command > 0.0)) | (
+            (position <= self.lower) & (command < 0.0)
+        )
+        return np.where(blocked, 0.0, command)
+
+    def _advance(self, index: NDArray[np.intp] | None, dt: float) -> tuple[_Array, _Array]:
+        """:meth:`Drive.advance` of the drives ``index`` (None: all); their jumps and accelerations."""
+        sel = slice(None) if index is None else index
+        spec = self.spec
+        jump = self.pending_jump[sel]
+        v0 = self.velocity[sel] + jump
+        position = self.position[sel]
+        cmd = self._effective_command(position, self.command[sel])
+        if spec.ideal:
+            jump = jump + (cmd - v0)
+            v0 = v1 = cmd
+        else:
+            target = cmd
+            if spec.time_constant > 0.0:
+                target = v0 + (cmd - v0) * lag_fraction(dt, spec.time_constant)
+                target = np.where(np.abs(target - cmd) < 1e-6 * spec.max_speed, cmd, target)
+            dv_max = spec.max_acceleration * dt
+            v1 = v0 + np.minimum(np.maximum(target - v0, -dv_max), dv_max)
+        acc = (v1 - v0) / dt
+        x = substep_position(position, v0, v1, dt)
+        dv = np.abs(v1 - v0)
+        variation = self.velocity_variation[sel] + (np.abs(jump) + dv)
+        pending = np.zeros_like(v0)
+        if self._bounded:
+            out = (x > self.upper) | (x < self.lower)
+            if out.any():
+                acc = np.where(out, 0.0, acc)
+                x = np.where(x > self.upper, self.upper, np.where(x < self.lower, self.lower, x))
+                pending = np.where(out, -v0, 0.0)
+                variation = np.where(out, variation - dv, variation)
+                v1 = np.where(out, v0, v1)
+        self.position[sel] = x
+        self.velocity[sel] = v1
+        self.velocity_variation[sel] = variation
+        self.pending_jump[sel] = pending
+        return jump, acc
+
+    def profile(self, n: int, dt: float) -> tuple[_Array, _Array]:
+        """Advance ``n`` substeps; return the jumps and accelerations, shape ``(n, self.n)`` each.
+
+        Crane by crane the same as :meth:`Drive.profile`. :attr:`jumped` tells
+        whether any jump is nonzero.
+        """
+        spec = self.spec
+        jumps = np.zeros((n, self.n))
+        rest: NDArray[np.bool_] | None = None  # drives left to advance substep by substep
+        self.jumped = False
+        if n > 1 and spec.time_constant == 0.0:
+            x0, v0 = self.position, self.velocity
+            cmd = self._effective_command(x0, self.command)
+            with np.errstate(invalid="ignore", over="ignore"):
+                if spec.ideal:
+                    x = cruise_position(x0, cmd, n, dt)
+                    v1 = cmd
+                    acc_rows: Any = 0.0
+                else:
+                    gap = cmd - v0
+                    flat = gap == 0.0  # v0 == cmd
+                    any_flat = bool(flat.any())
+                    # the sign of gap where it is nonzero (flat drives do not use it)
+                    a_max = np.copysign(spec.max_acceleration, gap)
+                    k = (np.abs(gap) / (spec.max_acceleration * dt)).astype(np.int64)
+                    full = k >= n
+                    x = ramp_position(x0, v0, a_max, n, dt)
+                    v1 = ramp_velocity(v0, a_max, n, dt)
+                    acc_rows = a_max
+                    if any_flat:
+                        full |= flat
+                        x = np.where(flat, cruise_position(x0, cmd, n, dt), x)
+                        v1 = np.where(flat, cmd, v1)
+                        acc_rows = np.where(flat, 0.0, a_max)
+                    if not full.all():
+                        partial = (gap - a_max * k * dt) / dt
+                        x = np.where(full, x, ramp_cruise_position(x0, v0, a_max, k, n, cmd, dt))
+                        v1 = np.where(full, v1, cmd)
+                        t = np.arange(n)[:, None]
+                        acc_rows = np.where(
+                            full | (t < k), acc_rows, np.where(t == k, partial, 0.0)
+                        )
+                if self._bounded:
+                    ok = (self.lower <= x) & (x <= self.upper)
+                else:
+                    ok = x == x  # not NaN (as Python's chained comparison with infinities)
+                if self.pending_jump.any():
+                    ok &= self.pending_jump == 0.0
+            all_ok = bool(ok.all())
+            if spec.ideal:
+                jumps[0] = cmd - v0 if all_ok else np.where(ok, cmd - v0, 0.0)
+                self.jumped = True
+            accels = np.empty((n, self.n))
+            accels[:] = acc_rows if all_ok else np.where(ok, acc_rows, 0.0)
+            if all_ok:
+                self.velocity_variation = self.velocity_variation + np.abs(v1 - v0)
+                self.position = x
+                self.velocity = np.array(v1, dtype=np.float64)
+            else:
+                self.velocity_variation = np.where(
+                    ok, self.velocity_variation + np.abs(v1 - v0), self.velocity_variation
+                )
+                self.position = np.where(ok, x, x0)
+                self.velocity = np.where(ok, v1, v0)
+                rest = ~ok
+        else:
+            accels = np.zeros((n, self.n))
+            rest = np.ones(self.n, dtype=bool)
+        if rest is not None:
+            index = None if rest.all() else np.flatnonzero(rest)
+            for i in range(n):
+                j, a = self._advance(index, dt)
+                if index is None:
+                    jumps[i], accels[i] = j, a
+                else:
+                    jumps[i, index], accels[i, index] = j, a
+            self.jumped = True
+        return jumps, accels

@@ -11,13 +11,16 @@ Frame
 -----
 The pymunk space is the frame of the trolley: the cable hangs from the space's
 static body at the origin, and the trolley's acceleration :math:`a_s` enters as
-the inertial force :math:`-m a_s` on every body, i.e. the space's gravity is
-:math:`(-a_s, -g)` over each substep. The drive model makes :math:`a_s`
-piecewise constant per substep (plus velocity jumps for an ideal drive or an
-end stop, applied as opposite jumps of the bodies' velocities), so the
-trolley's motion enters the dynamics exactly. In an inertial frame the same
+the inertial force :math:`-m a_s` on every body, set as the body's force over
+each substep (the space's gravity is :math:`(0, -g)`). The drive model makes
+:math:`a_s` piecewise constant per substep (plus velocity jumps for an ideal
+drive or an end stop, applied as opposite jumps of the bodies' velocities), so
+the trolley's motion enters the dynamics exactly. In an inertial frame the same
 motion would need a kinematic trolley body whose velocity is rewritten every
-substep, at several times the cost.
+substep, at several times the cost. A force rather than the space's gravity
+carries the inertial term so that many cranes, each with its own trolley
+acceleration, can share one space (:class:`PlanarCraneBatch`, the native
+vector env's physics) and follow exactly the single model.
 
 Numerical scheme
 ----------------
@@ -27,7 +30,11 @@ the whole length error left by a substep is removed in the next one, and the
 cable's velocity constraint carries the payload along with the hoist: the
 joint's ``distance`` set before the substep that starts at :math:`t_i` is the
 length at :math:`t_{i+2}` (the constraint's correction shows up in the
-position update of the following substep). The accuracy at the default
+position update of the following substep). The single pendulum's space runs
+one solver iteration per substep: each body has one constraint, which one
+Gauss-Seidel pass (warm-started with the previous impulse) solves; more
+iterations change the trajectories only at the level of rounding (about
+1e-15 relative over an episode). The double pendulum keeps Chipmunk's 10. The accuracy at the default
 ``physics_dt`` of 2 ms is measured in ``tests/test_planar_physics.py``
 against :mod:`crane_envs.physics.reference` and closed forms; the error is
 first order in ``physics_dt``.
@@ -49,6 +56,7 @@ import math
 import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 import pymunk
@@ -56,6 +64,7 @@ from pymunk._chipmunk import ffi as _ffi
 from pymunk._chipmunk import lib as _cp
 
 from crane_envs.modal import ModalModel
+from crane_envs.physics.chipmunk import RawSpace
 from crane_envs.physics.checks import (
     LENGTH_RANGE,
     MASS_RANGE,
@@ -67,9 +76,17 @@ from crane_envs.physics.checks import (
     real,
     real_sequence,
 )
-from crane_envs.physics.drives import Drive, DriveSpec
+from crane_envs.physics.drives import Drive, DriveBatch, DriveSpec
 
-__all__ = ["GRAVITY", "PlanarCraneConfig", "PlanarCraneModel", "double_pendulum_linearization"]
+__all__ = [
+    "GRAVITY",
+    "modal_decomposition",
+    "mode_amplitudes",
+    "PlanarCraneBatch",
+    "PlanarCraneConfig",
+    "PlanarCraneModel",
+    "double_pendulum_linearization",
+]
 
 GRAVITY = 9.81
 """Standard gravity used by every model (m/s^2)."""
@@ -83,7 +100,86 @@ _space_step = _cp.cpSpaceStep
 _set_velocity = _cp.cpBodySetVelocity
 _get_position = _cp.cpBodyGetPosition
 _get_velocity = _cp.cpBodyGetVelocity
-_set_gravity = _cp.cpSpaceSetGravity
+_set_force = _cp.cpBodySetForce
+
+SOLVER_ITERATIONS = {1: 1, 2: 10}
+"""Chipmunk solver iterations per substep for 1 and 2 links (see the module notes)."""
+
+
+# The model's formulas, written once over plain arithmetic (and the ``sqrt`` /
+# ``hypot`` passed in) so that the single model (floats, ``math``) and the
+# batch of a vector env (numpy arrays over the cranes) give the same result,
+# bit for bit.
+def link_rate(dx: Any, dy: Any, dvx: Any, dvy: Any) -> Any:
+    """Angular rate (rad/s) of a link of offset ``(dx, dy)`` and relative velocity ``(dvx, dvy)``."""
+    return (dx * dvy - dy * dvx) / (dx * dx + dy * dy)
+
+
+def hoist_lengths(
+    position: Any, velocity: Any, jumps: Any, accels: Any, end: Any, dt: float
+) -> list[Any]:
+    """The cable joint's length before each substep (m), given the hoist's profile.
+
+    ``position`` and ``velocity`` are the hoist's state before the substeps,
+    ``jumps`` and ``accels`` its profile, ``end`` the length the last
+    substep's correction reaches (the hoist's new position plus its new
+    velocity times ``dt``). The joint set before the substep that starts at
+    :math:`t_i` holds the length at :math:`t_{i+2}` (see the module notes).
+    """
+    l_now, r_now = position, velocity
+    lengths = []
+    for hj, ha in zip(jumps, accels, strict=True):
+        r_now = r_now + hj
+        l_now = l_now + (r_now + 0.5 * ha * dt) * dt
+        r_now = r_now + ha * dt
+        lengths.append(l_now)
+    return [*lengths[1:], end]
+
+
+def pendulum_damping_force(
+    dx: Any, dy: Any, vx: Any, vy: Any, two_zeta: float, g: float, mass: float, sqrt: Any
+) -> tuple[Any, Any]:
+    r"""Damping force (N) on a single pendulum's payload at ``(dx, dy)`` moving at ``(vx, vy)``.
+
+    :math:`F = -2\zeta\sqrt{g/r}\, m\, v_t` along the tangent, with
+    :math:`v_t` the velocity across the cable (``two_zeta`` is :math:`2\zeta`).
+    """
+    r2 = dx * dx + dy * dy
+    # force along the tangent e_t = (-dy, dx) / r, against the tangential velocity
+    vt_over_r = (dx * vy - dy * vx) / r2
+    c = two_zeta * sqrt(g / sqrt(r2))
+    f = -c * mass * vt_over_r
+    return -dy * f, dx * f
+
+
+def double_pendulum_damping_forces(
+    hook: tuple[Any, Any, Any, Any],
+    payload: tuple[Any, Any, Any, Any],
+    matrix: tuple[Any, Any, Any, Any],
+    hypot: Any,
+) -> tuple[Any, Any, Any, Any]:
+    """Damping forces (N) on the hook and the payload: ``(f1x, f1y, f2x, f2y)``.
+
+    ``hook`` and ``payload`` are ``(x, y, vx, vy)`` relative to the trolley;
+    ``matrix`` is :func:`_double_pendulum_damping`'s ``C``; the forces are the
+    generalized force :math:`-C \dot q` on the link angles.
+    """
+    c11, c12, c21, c22 = matrix
+    x1, y1, v1x, v1y = hook
+    x2, y2, v2x, v2y = payload
+    d2x, d2y, w2x, w2y = x2 - x1, y2 - y1, v2x - v1x, v2y - v1y
+    r1 = hypot(x1, y1)
+    r2 = hypot(d2x, d2y)
+    q1d = (x1 * v1y - y1 * v1x) / (r1 * r1)
+    q2d = (d2x * w2y - d2y * w2x) / (r2 * r2)
+    gq1 = -(c11 * q1d + c12 * q2d)
+    gq2 = -(c21 * q1d + c22 * q2d)
+    # unit tangents e_i = (cos th_i, sin th_i) = (-d_y, d_x) / r
+    e1x, e1y = -y1 / r1, x1 / r1
+    e2x, e2y = -d2y / r2, d2x / r2
+    f2 = gq2 / r2
+    f1 = gq1 / r1 - f2 * (e1x * e2x + e1y * e2y)
+    return f1 * e1x, f1 * e1y, f2 * e2x, f2 * e2y
 
 
 @dataclass(frozen=True)
@@ -330,7 +426,9 @@ def _double_pendulum_modes(
     return w, phi, gain, c
 
 
-def _double_pendulum_damping(cfg: PlanarCraneConfig, cable_length: float) -> tuple[float, ...]:
+def _double_pendulum_damping(
+    cfg: PlanarCraneConfig, cable_length: Any, sqrt: Any = math.sqrt
+) -> tuple[Any, ...]:
     r"""Modal damping matrix :math:`C = 2\zeta M (M^{-1}K)^{1/2}` of the linearization, closed form.
 
     For 2x2 matrices :math:`\sqrt{A} = (A + \omega_1\omega_2 I)/(\omega_1 + \omega_2)`, so
@@ -349,10 +447,38 @@ def _double_pendulum_damping(cfg: PlanarCraneConfig, cable_length: float) -> tup
     m11, m12, m22 = (m1 + m2) * l1 * l1, m2 * l1 * l2, m2 * l2 * l2
     k11, k22 = (m1 + m2) * g * l1, m2 * g * l2
     det_m = m11 * m22 - m12 * m12
-    w1w2 = math.sqrt(k11 * k22 / det_m)
-    w_sum = math.sqrt((m22 * k11 + m11 * k22) / det_m + 2.0 * w1w2)
+    w1w2 = sqrt(k11 * k22 / det_m)
+    w_sum = sqrt((m22 * k11 + m11 * k22) / det_m + 2.0 * w1w2)
     f = 2.0 * cfg.damping_ratio / w_sum
     return f * (k11 + w1w2 * m11), f * w1w2 * m12, f * w1w2 * m12, f * (k22 + w1w2 * m22)
+
+
+def modal_decomposition(cfg: PlanarCraneConfig, length: float) -> tuple[ModalModel, np.ndarray]:
+    """Modal model and mode shapes (columns, in link angles) at cable length ``length`` (m).
+
+    See :meth:`PlanarCraneModel.modal_model` and :meth:`PlanarCraneModel.mode_shapes`.
+    """
+    names = cfg.input_names
+    if cfg.double_pendulum:
+        w, phi, gain, _ = _double_pendulum_modes(cfg, length)
+        gains = np.zeros((2, len(names)))
+        for j, name in enumerate(names):
+            if name != "hoist":
+                gains[:, j] = gain
+        mm = ModalModel(w, [cfg.damping_ratio] * 2, gains, names, ("low", "high"))
+        return mm, phi
+    w0 = math.sqrt(cfg.gravity / length)
+    gains = np.array([[0.0 if n == "hoist" else -1.0 / length for n in names]])
+    return ModalModel([w0], [cfg.damping_ratio], gains, names, ("swing",)), np.ones((1, 1))
+
+
+def mode_amplitudes(
+    modal: ModalModel, phi_inv: np.ndarray, angles: Sequence[float], rates: Sequence[float]
+) -> np.ndarray:
+    """Linear amplitude of each mode's coordinate (rad) from the link angles and rates."""
+    eta = phi_inv @ np.asarray(angles)
+    eta_dot = phi_inv @ np.asarray(rates)
+    return np.sqrt(eta**2 + (eta_dot / modal.frequencies) ** 2)
 
 
 class PlanarCraneModel:
@@ -360,10 +486,9 @@ class PlanarCraneModel:
 
     The space is the frame of the suspension point (the trolley), which the
     drives accelerate along x: the cable is a pin joint to the space's static
-    body at the origin, and over each substep the space's gravity is
-    :math:`(-a_s, -g)`, gravity plus the inertial force of the trolley's
-    acceleration :math:`a_s` (constant over a substep, exactly as the drive
-    model has it); a velocity jump of the trolley (ideal drive, end stop)
+    body at the origin, and over each substep every body's force is the
+    inertial force :math:`-m a_s` of the trolley's acceleration :math:`a_s`
+    (constant over a substep, exactly as the drive model has it); a velocity jump of the trolley (ideal drive, end stop)
     shifts every body's velocity by the opposite amount. Absolute positions
     are the trolley's position (from its drives) plus the relative ones.
     Damping acts on velocities relative to each link's suspension point.
@@ -418,12 +543,13 @@ class PlanarCraneModel:
             self.drives["hoist"] = self._hoist
         self._drive_list = [self.drives[n] for n in self.input_names]
 
+        n = 2 if cfg.double_pendulum else 1
         self.space = pymunk.Space()
+        self.space.iterations = SOLVER_ITERATIONS[n]
         self._g = cfg.gravity
         self._frame_acc = 0.0
         self.space.gravity = (0.0, -cfg.gravity)
 
-        n = 2 if cfg.double_pendulum else 1
         state = [0.0] * (2 * n) if swing is None else real_sequence("swing", swing, 2 * n)
         angles, rates = state[:n], state[n:]
         if any(abs(a) >= 0.5 * math.pi for a in angles):
@@ -450,6 +576,7 @@ class PlanarCraneModel:
             self.joints.append(joint)
             parent = body
         self.payload_body = self.bodies[-1]
+        self._neg_masses = [-m for m in masses]
         self._body_ptrs = [b._body for b in self.bodies]
         self._cable = self.joints[0]
         self._damped = cfg.damping_ratio > 0.0
@@ -528,7 +655,7 @@ class PlanarCraneModel:
             x, y, vx, vy = p.x, p.y, v.x, v.y
             dx, dy, dvx, dvy = x - sx, y - sy, vx - svx, vy - svy
             angles.append(math.atan2(dx, -dy))
-            rates.append((dx * dvy - dy * dvx) / (dx * dx + dy * dy))
+            rates.append(link_rate(dx, dy, dvx, dvy))
             sx, sy, svx, svy = x, y, vx, vy
         return angles, rates
 
@@ -595,23 +722,17 @@ class PlanarCraneModel:
             hoist = self._hoist
             l_now, r_now = hoist.position, hoist.velocity
             h_jumps, h_accels = hoist.profile(n, dt)
-            lengths = []
-            for hj, ha in zip(h_jumps, h_accels, strict=True):
-                r_now += hj
-                l_now += (r_now + 0.5 * ha * dt) * dt
-                r_now += ha * dt
-                lengths.append(l_now)
-            # the length each substep's correction reaches, two substeps on
-            lengths = [*lengths[1:], hoist.position + hoist.velocity * dt]
+            end = hoist.position + hoist.velocity * dt
+            lengths = hoist_lengths(l_now, r_now, h_jumps, h_accels, end, dt)
         space_ptr = self.space._space
         ptrs = self._body_ptrs
         cable = self._cable
-        g = self._g
-        last = self._frame_acc
         damped = self._damped
         if self._public_api:
             self._step_public(jumps, accels, lengths)
             return
+        single = len(ptrs) == 1
+        neg_m = self._neg_masses
         for i in range(n):
             jump = jumps[i]
             if jump != 0.0:
@@ -619,15 +740,20 @@ class PlanarCraneModel:
                     v = _get_velocity(ptr)
                     _set_velocity(ptr, (v.x - jump, v.y))
             acc = accels[i]
-            if acc != last:
-                _set_gravity(space_ptr, (-acc, -g))
-                last = acc
             if lengths is not None:
                 cable.distance = lengths[i]
             if damped:
-                self._apply_damping()
+                self._apply_damping(acc)
+            elif acc != 0.0:
+                # the inertial force of the trolley's acceleration (forces are
+                # zero again after every step)
+                if single:
+                    _set_force(ptrs[0], (neg_m[0] * acc, 0.0))
+                else:
+                    for ptr, nm in zip(ptrs, neg_m, strict=True):
+                        _set_force(ptr, (nm * acc, 0.0))
             _space_step(space_ptr, dt)
-        self._frame_acc = last
+        self._frame_acc = accels[-1]
         self.time += n * dt
 
     def _step_public(
@@ -638,49 +764,41 @@ class PlanarCraneModel:
             if jump != 0.0:
                 for body in self.bodies:
                     body.velocity = (body.velocity.x - jump, body.velocity.y)
-            self.space.gravity = (-acc, -self._g)
             if lengths is not None:
                 self._cable.distance = lengths[i]
             if self._damped:
-                self._apply_damping()
+                self._apply_damping(acc)
+            else:
+                for body, nm in zip(self.bodies, self._neg_masses, strict=True):
+                    body.force = (nm * acc, 0.0)
             self.space.step(self.dt)
         self._frame_acc = accels[-1]
         self.time += len(accels) * self.dt
 
-    def _apply_damping(self) -> None:
+    def _apply_damping(self, acc: float) -> None:
+        """Set each body's force: the inertial force of ``acc`` plus the swing damping."""
         cfg = self.config
+        neg_m = self._neg_masses
         if not cfg.double_pendulum:
             body = self.payload_body
             (dx, dy), (vx, vy) = body.position, body.velocity
-            r2 = dx * dx + dy * dy
-            # force along the tangent e_t = (-dy, dx) / r, against the tangential velocity
-            vt_over_r = (dx * vy - dy * vx) / r2
-            c = 2.0 * cfg.damping_ratio * math.sqrt(cfg.gravity / math.sqrt(r2))
-            f = -c * cfg.payload_mass * vt_over_r
-            body.force = (-dy * f, dx * f)
+            fx, fy = pendulum_damping_force(
+                dx, dy, vx, vy, 2.0 * cfg.damping_ratio, cfg.gravity, cfg.payload_mass, math.sqrt
+            )
+            body.force = (neg_m[0] * acc + fx, fy)
             return
         length = self.cable_length
         if length != self._damping_length:
             self._damping_matrix = _double_pendulum_damping(cfg, length)
             self._damping_length = length
-        c11, c12, c21, c22 = self._damping_matrix
         hook, payload = self.bodies
         (x1, y1), (v1x, v1y) = hook.position, hook.velocity
         (x2, y2), (v2x, v2y) = payload.position, payload.velocity
-        d2x, d2y, w2x, w2y = x2 - x1, y2 - y1, v2x - v1x, v2y - v1y
-        r1 = math.hypot(x1, y1)
-        r2 = math.hypot(d2x, d2y)
-        q1d = (x1 * v1y - y1 * v1x) / (r1 * r1)
-        q2d = (d2x * w2y - d2y * w2x) / (r2 * r2)
-        gq1 = -(c11 * q1d + c12 * q2d)
-        gq2 = -(c21 * q1d + c22 * q2d)
-        # unit tangents e_i = (cos th_i, sin th_i) = (-d_y, d_x) / r
-        e1x, e1y = -y1 / r1, x1 / r1
-        e2x, e2y = -d2y / r2, d2x / r2
-        f2 = gq2 / r2
-        f1 = gq1 / r1 - f2 * (e1x * e2x + e1y * e2y)
-        hook.force = (f1 * e1x, f1 * e1y)
-        payload.force = (f2 * e2x, f2 * e2y)
+        f1x, f1y, f2x, f2y = double_pendulum_damping_forces(
+            (x1, y1, v1x, v1y), (x2, y2, v2x, v2y), self._damping_matrix, math.hypot
+        )
+        hook.force = (neg_m[0] * acc + f1x, f1y)
+        payload.force = (neg_m[1] * acc + f2x, f2y)
 
     # ------------------------------------------------------------ modal model
     def modal_decomposition(self) -> tuple[ModalModel, np.ndarray]:
@@ -688,20 +806,7 @@ class PlanarCraneModel:
 
         See :meth:`modal_model` and :meth:`mode_shapes`; one eigen-decomposition.
         """
-        cfg = self.config
-        length = self.cable_length
-        names = self.input_names
-        if cfg.double_pendulum:
-            w, phi, gain, _ = _double_pendulum_modes(cfg, length)
-            gains = np.zeros((2, len(names)))
-            for j, name in enumerate(names):
-                if name != "hoist":
-                    gains[:, j] = gain
-            mm = ModalModel(w, [cfg.damping_ratio] * 2, gains, names, ("low", "high"))
-            return mm, phi
-        w0 = math.sqrt(cfg.gravity / length)
-        gains = np.array([[0.0 if n == "hoist" else -1.0 / length for n in names]])
-        return ModalModel([w0], [cfg.damping_ratio], gains, names, ("swing",)), np.ones((1, 1))
+        return modal_decomposition(self.config, self.cable_length)
 
     def modal_model(self) -> ModalModel:
         """Return the linearized crane in block-diagonal form at the current cable length.
@@ -717,3 +822,220 @@ class PlanarCraneModel:
     def mode_shapes(self) -> np.ndarray:
         """Mode shapes (columns) in link angles, scaled as in :meth:`modal_model`."""
         return self.modal_decomposition()[1]
+
+
+def map_float(function: Any, *columns: np.ndarray) -> np.ndarray:
+    """Apply a ``math`` function element by element (exactly the scalar model's values).
+
+    numpy's vectorized ``arctan2``, ``arccos`` and ``hypot`` may differ from
+    ``math``'s in the last bit; the batch models call this instead so that
+    every crane follows the single model bit for bit.
+    """
+    lists = [c.tolist() for c in columns]
+    return np.fromiter(map(function, *lists), dtype=np.float64, count=len(lists[0]))
+
+
+def _hypot(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    return map_float(math.hypot, x, y)
+
+
+class PlanarCraneBatch:
+    """``n`` planar cranes of one configuration in one Chipmunk space: a vector env's physics.
+
+    The cranes share nothing but the space's static body (no shapes, so no
+    collisions), and one ``cpSpaceStep`` advances them all. The bodies and
+    joints live in a :class:`~crane_envs.physics.chipmunk.RawSpace`, whose
+    numpy views let one operation write every crane's inertial force (the
+    frame of each crane's own trolley, see the module notes), velocity jump
+    and hoist length per substep. The formulas are this module's shared
+    functions and the drives are :class:`~crane_envs.physics.drives.DriveBatch`
+    es, so crane ``i`` follows exactly the :class:`PlanarCraneModel` it was
+    loaded from (:meth:`load`).
+
+    Parameters
+    ----------
+    config : PlanarCraneConfig
+        Physical configuration (shared).
+    n : int
+        Number of cranes, >= 1.
+
+    Notes
+    -----
+    Bodies are numbered link-major: body ``link * n + i`` is link ``link``
+    (hook or payload) of crane ``i``, and so are the joints.
+    """
+
+    def __init__(self, config: PlanarCraneConfig, n: int) -> None:
+        cfg = config
+        self.config = cfg
+        self.n = int(n)
+        self.dt = cfg.physics_dt
+        self.n_links = 2 if cfg.double_pendulum else 1
+        specs = cfg.drive_specs
+        drives: dict[str, DriveBatch] = {}
+        if cfg.two_drives:
+            drives["bridge"] = DriveBatch(specs["bridge"], n)
+            drives["trolley"] = DriveBatch(
+                specs["trolley"], n, -cfg.trolley_travel, cfg.trolley_travel
+            )
+        else:
+            drives["trolley"] = DriveBatch(specs["trolley"], n)
+        self._hoist: DriveBatch | None = None
+        if cfg.hoist:
+            self._hoist = DriveBatch(specs["hoist"], n, *cfg.cable_length_limits)
+            drives["hoist"] = self._hoist
+        self.drives = [drives[k] for k in cfg.input_names]
+        self._travel = [drives[k] for k in ("bridge", "trolley") if k in drives]
+        masses = [cfg.hook_mass, cfg.payload_mass] if self.n_links == 2 else [cfg.payload_mass]
+        body_masses = np.repeat(np.array(masses, dtype=float), self.n)
+        moments = [pymunk.moment_for_circle(float(m), 0.0, 0.05) for m in body_masses]
+        joints = [(-1, i) for i in range(self.n)]
+        if self.n_links == 2:
+            joints += [(i, self.n + i) for i in range(self.n)]
+        self.space = RawSpace(
+            body_masses,
+            moments,
+            joints,
+            (0.0, -cfg.gravity),
+            SOLVER_ITERATIONS[self.n_links],
+            np.zeros((len(body_masses), 2)),
+        )
+        self._neg_masses = [-m for m in masses]
+        self._damped = cfg.damping_ratio > 0.0
+
+    def load(self, i: int, model: PlanarCraneModel) -> None:
+        """Give crane ``i`` the state of ``model`` (a freshly built crane, never stepped)."""
+        sp = self.space
+        n = self.n
+        for link, (body, joint) in enumerate(zip(model.bodies, model.joints, strict=True)):
+            b = link * n + i
+            p, v = body.position, body.velocity
+            sp.set_positions(np.array([[p.x, p.y]]), [b])
+            sp.velocity[b] = (v.x, v.y)
+            sp.force[b] = 0.0
+            sp.distance[b] = joint.distance
+            sp.impulse[b] = 0.0  # as for a fresh joint
+        for batch, drive in zip(self.drives, model._drive_list, strict=True):
+            batch.load(i, drive)
+
+    # ------------------------------------------------------------------ state
+    @property
+    def suspension_x(self) -> np.ndarray:
+        """X of each suspension point (m)."""
+        travel = self._travel
+        return travel[0].position if len(travel) == 1 else travel[0].position + travel[1].position
+
+    @property
+    def cable_length(self) -> np.ndarray | float:
+        """Each crane's cable length (m); the configuration's (a float) without the hoist."""
+        return self._hoist.position if self._hoist is not None else self.config.cable_length
+
+    def link_state(self) -> tuple[list[np.ndarray], list[np.ndarray]]:
+        """Angles (rad) and rates (rad/s) of each link, cable first (as :meth:`PlanarCraneModel.link_state`)."""
+        p, v = self.space.position, self.space.velocity
+        n = self.n
+        angles, rates = [], []
+        for link in range(self.n_links):
+            rows = slice(link * n, (link + 1) * n)
+            x, y, vx, vy = p[rows, 0], p[rows, 1], v[rows, 0], v[rows, 1]
+            if link == 0:  # relative to the trolley at the origin (x - 0.0 is x)
+                dx, dy, dvx, dvy = x, y, vx, vy
+            else:
+                dx, dy, dvx, dvy = x - sx, y - sy, vx - svx, vy - svy
+            angles.append(map_float(math.atan2, dx, -dy))
+            rates.append(link_rate(dx, dy, dvx, dvy))
+            sx, sy, svx, svy = x, y, vx, vy
+        return angles, rates
+
+    def drives_still(self) -> np.ndarray:
+        """Whether every drive of each crane is still."""
+        still = self.drives[0].still()
+        for d in self.drives[1:]:
+            still &= d.still()
+        return still
+
+    def effort(self) -> list[np.ndarray]:
+        """Each drive's velocity variation so far (m/s), in input order."""
+        return [d.velocity_variation for d in self.drives]
+
+    # -------------------------------------------------------------- dynamics
+    def set_commands(self, commands: np.ndarray) -> None:
+        """Velocity commands, shape ``(n_inputs, n)`` (m/s)."""
+        for drive, cmd in zip(self.drives, commands, strict=True):
+            drive.set_commands(cmd)
+
+    def step(self, n_substeps: int) -> None:
+        """Advance every crane ``n_substeps`` substeps (as :meth:`PlanarCraneModel.step`)."""
+        dt = self.dt
+        n = self.n
+        travel = self._travel
+        if len(travel) == 1:
+            jumps, accels = travel[0].profile(n_substeps, dt)
+        else:
+            (j1, a1), (j2, a2) = travel[0].profile(n_substeps, dt), travel[1].profile(n_substeps, dt)
+            jumps, accels = j1 + j2, a1 + a2
+        lengths: list[Any] | None = None
+        hoist = self._hoist
+        if hoist is not None:
+            l_now, r_now = hoist.position.copy(), hoist.velocity.copy()
+            h_jumps, h_accels = hoist.profile(n_substeps, dt)
+            end = hoist.position + hoist.velocity * dt
+            lengths = hoist_lengths(l_now, r_now, h_jumps, h_accels, end, dt)
+        sp = self.space
+        space_ptr = sp._space
+        vx = sp.velocity[:, 0]
+        fx = sp.force[:, 0]
+        distance = sp.distance[:n]
+        if any(d.jumped for d in travel):
+            jumped = jumps.any(axis=1).tolist()
+        else:
+            jumped = [False] * n_substeps
+        two = self.n_links == 2
+        neg_m = self._neg_masses
+        matrix: tuple[Any, ...] = ()
+        if self._damped and two:
+            matrix = _double_pendulum_damping(self.config, self.cable_length, np.sqrt)
+        for i in range(n_substeps):
+            acc = accels[i]
+            if jumped[i]:
+                if two:
+                    vx[:n] -= jumps[i]
+                    vx[n:] -= jumps[i]
+                else:
+                    vx -= jumps[i]
+            if lengths is not None:
+                distance[:] = lengths[i]
+            if self._damped:
+                self._apply_damping(acc, matrix)
+            elif two:
+                np.multiply(neg_m[0], acc, out=fx[:n])
+                np.multiply(neg_m[1], acc, out=fx[n:])
+            else:
+                np.multiply(neg_m[0], acc, out=fx)
+            _space_step(space_ptr, dt)
+        sp.mark_stepped(dt)
+
+    def _apply_damping(self, acc: np.ndarray, matrix: tuple[Any, ...]) -> None:
+        """Set every body's force: inertial force plus swing damping (as the single model)."""
+        cfg = self.config
+        sp = self.space
+        p, v, f = sp.position, sp.velocity, sp.force
+        neg_m = self._neg_masses
+        n = self.n
+        if self.n_links == 1:
+            fx, fy = pendulum_damping_force(
+                p[:, 0], p[:, 1], v[:, 0], v[:, 1],
+                2.0 * cfg.damping_ratio, cfg.gravity, cfg.payload_mass, np.sqrt,
+            )  # fmt: skip
+            f[:, 0] = neg_m[0] * acc + fx
+            f[:, 1] = fy
+            return
+        hook = (p[:n, 0], p[:n, 1], v[:n, 0], v[:n, 1])
+        payload = (p[n:, 0], p[n:, 1], v[n:, 0], v[n:, 1])
+        f1x, f1y, f2x, f2y = double_pendulum_damping_forces(
+            hook, payload, matrix, _hypot  # type: ignore[arg-type]
+        )
+        f[:n, 0] = neg_m[0] * acc + f1x
+        f[:n, 1] = f1y
+        f[n:, 0] = neg_m[1] * acc + f2x
+        f[n:, 1] = f2y

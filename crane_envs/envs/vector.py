@@ -1,0 +1,422 @@
+"""Native vector envs: ``num_envs`` cranes of one configuration stepped at once.
+
+:class:`CraneVectorEnv` runs the template step of :class:`~crane_envs.envs.base.CraneEnv`
+over ``num_envs`` cranes with numpy arrays, on a batched physics model
+(:class:`~crane_envs.physics.planar.PlanarCraneBatch`,
+:class:`~crane_envs.physics.tower.TowerCraneBatch`: every crane in one pymunk
+space), behind gymnasium 1.x's :class:`~gymnasium.vector.VectorEnv` API:
+batched observations, rewards and flags, infos as dicts of arrays with
+``_key`` masks (the layout of gymnasium's ``SyncVectorEnv``), ``NEXT_STEP``
+autoreset (the step after an episode ends resets that env, ignores its
+action and returns its first observation with reward 0) and per-env seeding
+(``reset(seed=s)`` seeds env ``i`` with ``s + i``; a list gives each its own).
+
+One implementation serves both kinds of env: the vector env keeps one single
+env per crane, which draws each new episode (``reset``: the move, the raw
+reference, the initial state, from that env's own random generator) and
+computes the episode's metrics; the physics formulas are functions shared
+by the single and the batched models. So crane ``i`` of a vector env reset
+with seed ``s + i`` follows exactly the single env reset with seed ``s + i``,
+observation and reward, bit for bit (``tests/test_vector_envs.py`` checks it
+against ``SyncVectorEnv``).
+
+Bad input: actions that are not real numbers of shape ``(num_envs,
+len(actuated))``, or that are non-finite for an env being stepped, raise
+``ValueError`` naming ``actions`` and leave every env as it was.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+from collections.abc import Sequence
+from typing import Any, ClassVar
+
+import numpy as np
+from gymnasium.vector import AutoresetMode, VectorEnv
+from gymnasium.vector.utils import batch_space
+from numpy.typing import NDArray
+
+from crane_envs.envs.base import CraneEnv
+from crane_envs.metrics import episode_metrics
+
+__all__ = ["CraneVectorEnv"]
+
+_FloatArray = NDArray[np.float64]
+_BoolArray = NDArray[np.bool_]
+
+
+def _num_envs(value: Any) -> int:
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or int(value) < 1:
+        raise ValueError(f"num_envs must be an integer >= 1, got {value!r}")
+    return int(value)
+
+
+class CraneVectorEnv(VectorEnv):
+    """``num_envs`` crane envs of one configuration stepped together (see the module notes).
+
+    Subclasses set :attr:`env_class` and implement the hooks ``_make_physics``,
+    ``_load_family``, ``_observation_columns``, ``_swing``, ``_termination``,
+    ``_position_error`` and optionally ``_mode_swings`` and ``_step_info``.
+
+    Parameters
+    ----------
+    num_envs : int
+        Number of cranes, >= 1.
+    max_episode_steps : int or None
+        Accepted for ``gymnasium.make_vec`` and ignored: the envs truncate
+        themselves after ``episode_duration`` seconds.
+    **kwargs
+        The single env's arguments (see its env card); checked by it.
+    """
+
+    metadata: ClassVar[dict[str, Any]] = {  # type: ignore[misc]
+        "autoreset_mode": AutoresetMode.NEXT_STEP,
+        "render_modes": [],
+    }
+    env_class: ClassVar[type[CraneEnv]]
+
+    def __init__(self, num_envs: int = 1, max_episode_steps: int | None = None, **kwargs: Any):
+        n = _num_envs(num_envs)
+        if kwargs.get("render_mode") is not None:
+            raise ValueError("render_mode must be None for a native vector env (render one env)")
+        kwargs.pop("render_mode", None)
+        self.envs: list[Any] = [self.env_class(**kwargs) for _ in range(n)]
+        """One single env per crane: draws its episodes and computes their metrics."""
+        e0 = self.envs[0]
+        self.num_envs = n
+        self.single_observation_space = e0.observation_space
+        self.single_action_space = e0.action_space
+        self.observation_space = batch_space(self.single_observation_space, n)
+        self.action_space = batch_space(self.single_action_space, n)
+        self.render_mode = None
+        self.spec = None
+        self.input_names: tuple[str, ...] = e0.input_names
+        self.actuated: tuple[str, ...] = e0.actuated
+        self.observation_names: tuple[str, ...] = e0.observation_names
+        self.config = e0.config
+        self.control_dt: float = e0.control_dt
+        self.n_substeps: int = e0.n_substeps
+        self.episode_duration: float = e0.episode_duration
+        self.mode_names: tuple[str, ...] = e0.mode_names
+        self._act_index = list(e0._act_index)
+        self._max_speed = list(e0._max_speed)
+        self._weights = e0._weights
+        self._swing_scale = e0.SWING_REWARD_SCALE
+        self._settle_tolerance = e0.settle_tolerance
+        n_in, n_act = len(self.input_names), len(self.actuated)
+        self._n_act = n_act
+        self.physics: Any = self._make_physics()
+        self._steps = np.zeros(n, dtype=np.int64)
+        self._time = np.zeros(n)
+        self._last_action = np.zeros((n_act, n))
+        self._ref_velocity = np.zeros((n_in, n))
+        self._ref_duration = np.zeros((n_in, n))
+        self._ref_now = np.zeros((n_in, n))
+        self._targets = np.zeros((n_in, n))
+        self._reference_duration = np.zeros(n)
+        self._clipped = np.zeros(n, dtype=np.int64)
+        rows = math.ceil(self.episode_duration / self.control_dt) + 3
+        self._amps = np.zeros((rows, n))
+        self._rest = np.zeros((rows, n), dtype=bool)
+        self._modes = np.zeros((rows, len(self.mode_names), n))
+        self._autoreset = np.zeros(n, dtype=bool)
+        self._started = False
+        self._all = np.arange(n)
+
+    # ------------------------------------------------------------------ hooks
+    def _make_physics(self) -> Any:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def _load_family(self, i: int, env: Any) -> None:  # pragma: no cover - abstract
+        """Copy the family's own per-episode state of crane ``i`` from its fresh single env."""
+        raise NotImplementedError
+
+    def _observation_columns(self) -> list[Any]:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def _swing(self) -> _FloatArray:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def _termination(self) -> tuple[_BoolArray, list[str | None] | None]:  # pragma: no cover
+        """Return which cranes terminate and, if any does, each crane's reason (or None)."""
+        raise NotImplementedError
+
+    def _position_error(self) -> _FloatArray:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def _mode_swings(self) -> _FloatArray | None:
+        """Swing of each of ``mode_names``, shape ``(n_modes, num_envs)``; None without modes."""
+        return None
+
+    def _step_info(self) -> dict[str, _FloatArray]:
+        """Family-specific per-step info arrays (default: none)."""
+        return {}
+
+    def _after_physics(self) -> None:
+        """Refresh what the hooks read after a physics step (default: nothing)."""
+
+    # ------------------------------------------------------------- reset
+    def _restart(self, index: Sequence[int], seeds: Sequence[int | None], options: Any) -> dict:
+        """Start a new episode for cranes ``index``; return their reset infos (vector layout)."""
+        infos: dict[str, Any] = {}
+        obs = self._obs
+        for i, seed in zip(index, seeds, strict=True):
+            env = self.envs[i]
+            o, info = env.reset(seed=seed, options=options)
+            obs[i] = o
+            self._load(i, env)
+            infos = self._add_info(infos, info, i)
+        return infos
+
+    def _load(self, i: int, env: Any) -> None:
+        """Copy crane ``i``'s fresh episode from its single env."""
+        self.physics.load(i, env.model)
+        for j, r in enumerate(env._references):
+            self._ref_velocity[j, i] = r.velocity
+            self._ref_duration[j, i] = r.duration
+        self._ref_now[:, i] = env._reference_values()
+        self._targets[:, i] = env._targets
+        self._reference_duration[i] = env._reference_duration
+        self._steps[i] = 0
+        self._time[i] = 0.0
+        self._last_action[:, i] = 0.0
+        self._clipped[i] = 0
+        rec = env._recorder
+        self._amps[0, i] = rec.amplitudes[0]
+        self._rest[0, i] = rec.at_rest[0]
+        if self.mode_names:
+            self._modes[0, :, i] = rec.modes[0]
+        self._load_family(i, env)
+
+    def reset(
+        self,
+        *,
+        seed: int | Sequence[int | None] | None = None,
+        options: dict[str, Any] | None = None,
+    ) -> tuple[NDArray[np.float32], dict[str, Any]]:
+        """Reset every env: env ``i`` gets ``seed + i`` (or ``seed[i]``); see the env card.
+
+        ``options`` go to every env's reset (the single env's options), and
+        ``options["reset_mask"]`` (a bool array of shape ``(num_envs,)``)
+        resets only the envs it selects.
+        """
+        n = self.num_envs
+        if seed is None:
+            seeds: list[int | None] = [None] * n
+        elif isinstance(seed, numbers.Integral) and not isinstance(seed, bool):
+            seeds = [int(seed) + i for i in range(n)]
+        elif isinstance(seed, Sequence) and not isinstance(seed, str) and len(seed) == n:
+            seeds = list(seed)
+        else:
+            raise ValueError(f"seed must be None, an int or a list of {n} seeds, got {seed!r}")
+        super().reset(seed=seeds[0])
+        opts = dict(options) if options else {}
+        index = self._all
+        if "reset_mask" in opts:
+            mask = opts.pop("reset_mask")
+            if not (isinstance(mask, np.ndarray) and mask.shape == (n,) and mask.dtype == bool):
+                raise ValueError(f"options['reset_mask'] must be a bool array of shape ({n},)")
+            index = np.flatnonzero(mask)
+        if not self._started:
+            self._obs = np.zeros((n, *self.single_observation_space.shape), np.float32)
+        ids = index.tolist()
+        infos = self._restart(ids, [seeds[i] for i in ids], opts or None)
+        self._autoreset[index] = False
+        self._started = True
+        self._after_physics()
+        return self._obs.copy(), infos
+
+    # -------------------------------------------------------------- step
+    def _check_actions(self, actions: Any) -> _FloatArray:
+        n, k = self.num_envs, self._n_act
+        expected = (
+            f"actions must be an array of real numbers of shape ({n}, {k}) for actuated inputs "
+            f"{list(self.actuated)}"
+        )
+        try:
+            arr = np.asarray(actions)
+        except (TypeError, ValueError) as exc:
+            raise ValueError(f"{expected}, got {actions!r}") from exc
+        if arr.shape != (n, k):
+            raise ValueError(f"{expected}, got shape {arr.shape}")
+        if arr.dtype.kind not in "fiu":
+            raise ValueError(f"{expected}, got dtype {arr.dtype}")
+        return arr.astype(np.float64)
+
+    def step(
+        self, actions: Any
+    ) -> tuple[NDArray[np.float32], _FloatArray, _BoolArray, _BoolArray, dict[str, Any]]:
+        """Step every env one control step; envs whose episode ended last step are reset."""
+        if not self._started:
+            raise RuntimeError("call reset() before step()")
+        a = self._check_actions(actions)
+        resetting = self._autoreset
+        some_reset = bool(resetting.any())
+        if not np.isfinite(a).all():
+            finite = np.isfinite(a).all(axis=1)
+            bad = np.flatnonzero(~finite & ~resetting)
+            if bad.size:
+                raise ValueError(
+                    f"actions must be finite; envs {bad.tolist()} got {a[bad].tolist()}; "
+                    "the state is unchanged"
+                )
+            a[~finite] = 0.0  # envs being reset ignore their action
+        reset_ids = np.flatnonzero(resetting).tolist() if some_reset else []
+        reset_infos: dict[str, Any] = {}
+        if some_reset:
+            # new episodes first, so the (discarded) step below starts from a sane state
+            reset_infos = self._restart(reset_ids, [None] * len(reset_ids), None)
+            reset_obs = self._obs[reset_ids].copy()
+        # clip, the commands (the raw reference for the inputs the policy does not
+        # drive) and the effort term, as CraneEnv.step
+        c = np.minimum(np.maximum(a, -1.0), 1.0)
+        was_clipped = (c != a).any(axis=1)
+        commands = self._ref_now.copy()
+        effort: Any = 0.0
+        for j, idx in enumerate(self._act_index):
+            cj = c[:, j]
+            commands[idx] = cj * self._max_speed[idx]
+            d = cj - self._last_action[j]
+            effort = effort + d * d
+        phys = self.physics
+        phys.set_commands(commands)
+        phys.step(self.n_substeps)
+        self._steps += 1
+        steps = self._steps
+        self._time = time = steps * self.control_dt
+        self._last_action = c.T.copy()
+        self._after_physics()
+        # the raw reference over the coming control step (PulseReference.mean_velocity)
+        t1 = time + self.control_dt
+        overlap = np.minimum(t1, self._ref_duration) - time  # time >= 0: max(t0, 0) is t0
+        self._ref_now = np.where(overlap > 0.0, self._ref_velocity * overlap / (t1 - time), 0.0)
+        cols = self._observation_columns()
+        obs64 = np.empty((self.num_envs, len(cols)))
+        for j, col in enumerate(cols):
+            obs64[:, j] = col
+        obs = obs64.astype(np.float32)
+        amp = self._swing()
+        err = self._position_error()
+        dt = self.control_dt
+        w_swing, w_position, w_effort = self._weights
+        amp_deg = amp * self._swing_scale
+        r_swing = -w_swing * amp_deg * amp_deg * dt
+        r_position = -w_position * err * dt
+        r_effort = -w_effort * effort
+        reward = r_swing + r_position + r_effort
+        terminated, reasons = self._termination()
+        truncated = ~terminated & (time >= self.episode_duration - 1e-9)
+        at_rest = (time >= self._reference_duration) & phys.drives_still()
+        rows = steps
+        if rows.max() >= self._amps.shape[0]:  # pragma: no cover - guarded by the row count
+            raise RuntimeError("episode longer than its duration (please report this)")
+        cranes = self._all
+        self._amps[rows, cranes] = amp
+        self._rest[rows, cranes] = at_rest
+        modes = self._mode_swings()
+        if modes is not None:
+            self._modes[rows, :, cranes] = modes.T
+        self._clipped += was_clipped
+        extra = self._step_info()
+        ended = terminated | truncated
+        if some_reset:
+            for i in reset_ids:  # the step of a crane being reset is discarded
+                self._load(i, self.envs[i])
+            obs[reset_ids] = reset_obs
+            stepped = ~resetting
+            reward = np.where(resetting, 0.0, reward)
+            terminated = terminated & stepped
+            truncated = truncated & stepped
+            ended = ended & stepped
+        self._obs = obs
+        if not np.isfinite(obs).all():  # pragma: no cover - guarded by the physics tests
+            bad = np.flatnonzero(~np.isfinite(obs).all(axis=1)).tolist()
+            raise RuntimeError(
+                f"non-finite observation in envs {bad}; the simulation diverged (please report this)"
+            )
+        infos = self._step_infos(
+            resetting if some_reset else None, reset_infos, amp, (r_swing, r_position, r_effort),
+            extra, terminated, reasons, ended, err,
+        )  # fmt: skip
+        self._autoreset = ended.copy()
+        return obs.copy(), reward, terminated, truncated, infos
+
+    def _step_infos(
+        self,
+        resetting: _BoolArray | None,
+        reset_infos: dict[str, Any],
+        amp: _FloatArray,
+        terms: tuple[_FloatArray, _FloatArray, _FloatArray],
+        extra: dict[str, _FloatArray],
+        terminated: _BoolArray,
+        reasons: list[str | None] | None,
+        ended: _BoolArray,
+        err: _FloatArray,
+    ) -> dict[str, Any]:
+        """The infos of a step in ``SyncVectorEnv``'s layout (stepped envs, then resets)."""
+        n = self.num_envs
+        infos: dict[str, Any] = {}
+        if resetting is None:
+            stepped = np.ones(n, dtype=bool)
+        else:
+            stepped = ~resetting
+        if stepped.any():
+            masked = resetting is not None
+
+            def keep(x: _FloatArray) -> _FloatArray:
+                return np.where(stepped, x, 0.0) if masked else x
+
+            infos["swing_amplitude"] = keep(amp)
+            infos["_swing_amplitude"] = stepped.copy()
+            names = ("swing", "position", "effort")
+            rt: dict[str, Any] = {}
+            for name, values in zip(names, terms, strict=True):
+                rt[name] = keep(values)
+                rt[f"_{name}"] = stepped
+            infos["reward_terms"] = rt
+            infos["_reward_terms"] = stepped
+            for key, values in extra.items():
+                infos[key] = keep(values)
+                infos[f"_{key}"] = stepped
+            if terminated.any() or ended.any():
+                for i in np.flatnonzero(ended).tolist():
+                    env_info: dict[str, Any] = {}
+                    reason = reasons[i] if (reasons is not None and terminated[i]) else None
+                    if terminated[i]:
+                        env_info["termination_reason"] = reason
+                    env_info["episode_metrics"] = self._metrics(i, float(err[i]), reason)
+                    infos = self._add_info(infos, env_info, i)
+        if resetting is not None:
+            for key, value in reset_infos.items():
+                if key.startswith("_"):
+                    continue
+                mask = reset_infos[f"_{key}"]
+                if key in infos:
+                    infos[key][mask] = value[mask]
+                    infos[f"_{key}"] = infos[f"_{key}"] | mask
+                else:
+                    infos[key], infos[f"_{key}"] = value, mask
+        return infos
+
+    def _metrics(self, i: int, final_error: float, reason: str | None) -> dict[str, Any]:
+        """``episode_metrics`` of crane ``i`` (computed by its single env's recorder)."""
+        k = int(self._steps[i]) + 1
+        effort = sum(float(v[i]) for v in self.physics.effort())
+        return episode_metrics(
+            np.arange(k) * self.control_dt,
+            self._amps[:k, i],
+            self._rest[:k, i],
+            self._settle_tolerance,
+            self.mode_names,
+            self._modes[:k, :, i],
+            int(self._clipped[i]),
+            final_error,
+            effort,
+            reason,
+        )
+
+    def close_extras(self, **kwargs: Any) -> None:
+        """Close the single envs (nothing else to release)."""
+        for env in self.envs:
+            env.close()
