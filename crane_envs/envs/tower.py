@@ -9,14 +9,16 @@ from typing import Any
 import numpy as np
 
 from crane_envs.envs.base import CraneEnv, PulseReference
-from crane_envs.envs.planar import _range
+from crane_envs.envs.planar import _range, swing_amplitudes
+from crane_envs.envs.vector import CraneVectorEnv
 from crane_envs.metrics import swing_amplitude_scalar
 from crane_envs.modal import ModalModel
 from crane_envs.physics.checks import MAX_POSITION, real
 from crane_envs.physics.drives import drive_spec
-from crane_envs.physics.tower import INPUTS, TowerCraneConfig, TowerCraneModel
+from crane_envs.physics.planar import map_float
+from crane_envs.physics.tower import INPUTS, TowerCraneBatch, TowerCraneConfig, TowerCraneModel
 
-__all__ = ["TowerCraneEnv"]
+__all__ = ["TowerCraneEnv", "TowerCraneVectorEnv"]
 
 MAX_SLEW = 1e3
 """Largest slew move (rad), drawn or passed as ``reset(options={"slew_distance": ...})``."""
@@ -472,3 +474,86 @@ class TowerCraneEnv(CraneEnv):
             "tangential": tangential,
             "cable_length": m.cable_length,
         }
+
+
+class TowerCraneVectorEnv(CraneVectorEnv):
+    """Native vector env of ``crane_envs/TowerCrane-v0``: ``num_envs`` cranes in one space.
+
+    ``gymnasium.make_vec("crane_envs/TowerCrane-v0", num_envs=N,
+    vectorization_mode="vector_entry_point", **kwargs)`` builds it; ``kwargs``
+    are :class:`TowerCraneEnv`'s, and crane ``i`` follows exactly the single
+    env of the same arguments and seed (see :mod:`crane_envs.envs.vector`).
+    Observations, actions, rewards and infos (``swing_radial`` and
+    ``swing_tangential`` too) are those of the env card, batched over the
+    cranes.
+    """
+
+    env_class = TowerCraneEnv
+
+    def _make_physics(self) -> TowerCraneBatch:
+        n = self.num_envs
+        self._target_s = np.zeros((2, n))
+        self._swing_state: tuple[np.ndarray, ...] = ()
+        self._amplitudes = np.zeros((2, n))
+        return TowerCraneBatch(self.config, n)
+
+    def _load_family(self, i: int, env: Any) -> None:
+        self._target_s[:, i] = env._target_s
+
+    def _after_physics(self) -> None:
+        phys = self.physics
+        self._swing_state = radial, tangential, radial_rate, tangential_rate = (
+            phys.jib_frame_swing()
+        )
+        ln, g = phys.drives[4].position, self.config.gravity
+        self._amplitudes = np.array(
+            [
+                swing_amplitudes(radial, radial_rate, ln, g),
+                swing_amplitudes(tangential, tangential_rate, ln, g),
+            ]
+        )
+
+    def _observation_columns(self) -> list[Any]:
+        d = self.physics.drives
+        tg, rf = self._targets, self._ref_now
+        cols: list[Any] = []
+        for j in range(5):
+            cols += [tg[j] - d[j].position, d[j].velocity, rf[j]]
+        psi, r, ln = d[2].position, d[3].position, d[4].position
+        t0 = self._time
+        cols += [
+            *self._swing_state, np.cos(psi), np.sin(psi), r, ln,
+            t0, np.maximum(self._reference_duration - t0, 0.0),
+        ]  # fmt: skip
+        cols += list(self._last_action)
+        return cols
+
+    def _swing(self) -> np.ndarray:
+        return np.maximum(self._amplitudes[0], self._amplitudes[1])
+
+    def _mode_swings(self) -> np.ndarray:
+        return self._amplitudes
+
+    def _step_info(self) -> dict[str, np.ndarray]:
+        return {"swing_radial": self._amplitudes[0], "swing_tangential": self._amplitudes[1]}
+
+    def _termination(self) -> tuple[np.ndarray, list[str | None] | None]:
+        phys = self.physics
+        out = phys.out_of_reach
+        lo, hi = self.config.workspace
+        bx, by = phys.drives[0].position, phys.drives[1].position
+        outside = (bx < lo) | (bx > hi) | (by < lo) | (by > hi)
+        terminated = out | outside
+        if not terminated.any():
+            return terminated, None
+        reasons: list[str | None] = [
+            "swing_limit" if o else ("workspace_end" if w else None)
+            for o, w in zip(out.tolist(), outside.tolist(), strict=True)
+        ]
+        return terminated, reasons
+
+    def _position_error(self) -> np.ndarray:
+        phys = self.physics
+        sx, sy = phys.suspension()
+        err = map_float(math.hypot, sx - self._target_s[0], sy - self._target_s[1])
+        return map_float(math.hypot, err, phys.drives[4].position - self._targets[4])

@@ -66,6 +66,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 import pymunk
@@ -82,10 +83,11 @@ from crane_envs.physics.checks import (
     real,
     real_sequence,
 )
-from crane_envs.physics.drives import Drive, DriveSpec
-from crane_envs.physics.planar import GRAVITY
+from crane_envs.physics.chipmunk import RawSpace
+from crane_envs.physics.drives import Drive, DriveBatch, DriveSpec
+from crane_envs.physics.planar import GRAVITY, map_float
 
-__all__ = ["TowerCraneConfig", "TowerCraneModel"]
+__all__ = ["TowerCraneBatch", "TowerCraneConfig", "TowerCraneModel"]
 
 INPUTS = ("base_x", "base_y", "slew", "trolley", "hoist")
 """The tower crane's actuators, in input order."""
@@ -194,6 +196,108 @@ class TowerCraneConfig:
         for name in ("base", "slew", "trolley", "hoist"):
             if not isinstance(getattr(self, name), DriveSpec):
                 raise TypeError(f"{name} must be a DriveSpec, got {getattr(self, name)!r}")
+
+
+# The model's formulas, written once over plain arithmetic (with ``sqrt``,
+# ``maximum`` and ``atan2`` passed in) so that the single model (floats,
+# ``math``) and the batch of a vector env (numpy arrays over the cranes) give
+# the same result, bit for bit.
+def suspension_kinematics(
+    bx: Any, by: Any, bvx: Any, bvy: Any, ps: Any, pw: Any, r: Any, rd: Any, ln: Any, lr: Any,
+    acc_in: tuple[Any, ...], c: Any, s: Any,
+) -> tuple[Any, ...]:  # fmt: skip
+    """Suspension point position, velocity and acceleration, and the hoist state.
+
+    Returns ``(sx, sy, svx, svy, sax, say, l, l_dot, l_ddot)`` (m, m/s, m/s^2)
+    from the drive coordinates, their rates, their accelerations ``acc_in``
+    and ``c, s`` the cosine and sine of the slew angle ``ps``.
+    """
+    a_bx, a_by, a_ps, a_r, a_l = acc_in
+    radial = a_r - r * pw * pw
+    tangential = 2.0 * rd * pw + r * a_ps
+    return (
+        bx + r * c,
+        by + r * s,
+        bvx + rd * c - r * pw * s,
+        bvy + rd * s + r * pw * c,
+        a_bx + radial * c - tangential * s,
+        a_by + radial * s + tangential * c,
+        ln,
+        lr,
+        a_l,
+    )
+
+
+def tension_acceleration(
+    dx: Any, dy: Any, wx: Any, wy: Any, rho2: Any, kin: tuple[Any, ...], zeta: float, g: float,
+    sqrt: Any,
+) -> tuple[Any, Any]:  # fmt: skip
+    """Payload's horizontal acceleration (m/s^2) under the exact cable tension (and damping).
+
+    ``(dx, dy)`` and ``(wx, wy)`` are the payload's offset from the suspension
+    point and relative velocity, ``rho2 = dx^2 + dy^2`` (within the cable's
+    reach), ``kin`` :func:`suspension_kinematics`' result.
+    """
+    _, _, _, _, sax, say, ln, lr, la = kin
+    dz = -sqrt(ln * ln - rho2)
+    dzd = (ln * lr - (dx * wx + dy * wy)) / dz
+    tm = (
+        -g * dz - (dx * sax + dy * say) + wx * wx + wy * wy + dzd * dzd - ln * la - lr * lr
+    ) / ln
+    ax = -tm * dx / ln
+    ay = -tm * dy / ln
+    if zeta > 0.0:
+        cd = 2.0 * zeta * sqrt(g / ln)
+        ax = ax - cd * (wx - lr * dx / ln)
+        ay = ay - cd * (wy - lr * dy / ln)
+    return ax, ay
+
+
+def cable_impulse(
+    dx: Any, dy: Any, vx: Any, vy: Any, svx0: Any, svy0: Any, svx1: Any, svy1: Any,
+    ln: Any, lr0: Any, lr1: Any, sqrt: Any, maximum: Any,
+) -> tuple[Any, Any]:  # fmt: skip
+    """Payload velocity after the suspension point's velocity jumps from 0 to 1.
+
+    The payload keeps its velocity except for an impulse along the cable
+    that sets the cable's radial rate to the hoist's (``dx, dy``: offset
+    from the suspension point, m).
+    """
+    dz = -sqrt(maximum(ln * ln - dx * dx - dy * dy, 1e-300))
+    # the payload's vertical velocity just before the jump (constraint with old rates)
+    vz = (ln * lr0 - (dx * (vx - svx0) + dy * (vy - svy0))) / dz
+    wx, wy = vx - svx1, vy - svy1
+    ux, uy, uz = dx / ln, dy / ln, dz / ln
+    lam = lr1 - (wx * ux + wy * uy + vz * uz)
+    return vx + lam * ux, vy + lam * uy
+
+
+def relative_height(dx: Any, dy: Any, wx: Any, wy: Any, ln: Any, lr: Any, sqrt: Any) -> tuple:
+    """Height of the payload below the suspension point and its rate: ``(dz, dz_dot)``."""
+    dz = -sqrt(ln * ln - dx * dx - dy * dy)
+    return dz, (ln * lr - (dx * wx + dy * wy)) / dz
+
+
+def jib_frame(
+    relative: tuple[Any, ...], psi: Any, w: Any, cos: Any, sin: Any, atan2: Any
+) -> tuple[Any, Any, Any, Any]:
+    """Radial and tangential swing angles (rad) and rates seen from the jib (rad/s).
+
+    ``relative`` is :meth:`TowerCraneModel.relative_state`'s result, ``psi``
+    and ``w`` the slew angle and rate.
+    """
+    dx, dy, dz, wx, wy, dzd = relative
+    c, s = cos(psi), sin(psi)
+    a = dx * c + dy * s  # d . e_r
+    b = -dx * s + dy * c  # d . e_t
+    ad = wx * c + wy * s + w * b
+    bd = -wx * s + wy * c - w * a
+    h, hd = -dz, -dzd
+    radial = atan2(a, h)
+    tangential = atan2(b, h)
+    radial_rate = (ad * h - a * hd) / (a * a + h * h)
+    tangential_rate = (bd * h - b * hd) / (b * b + h * h)
+    return radial, tangential, radial_rate, tangential_rate
 
 
 def _boundaries(drive: Drive, n: int, dt: float):
@@ -360,20 +464,10 @@ class TowerCraneModel:
 
     def jib_frame_swing(self) -> tuple[float, float, float, float]:
         """Radial and tangential swing angles (rad) and their rates seen from the jib (rad/s)."""
-        dx, dy, dz, wx, wy, dzd = self.relative_state()
         slew = self.drives["slew"]
-        psi, w = slew.position, slew.velocity
-        c, s = math.cos(psi), math.sin(psi)
-        a = dx * c + dy * s  # d . e_r
-        b = -dx * s + dy * c  # d . e_t
-        ad = wx * c + wy * s + w * b
-        bd = -wx * s + wy * c - w * a
-        h, hd = -dz, -dzd
-        radial = math.atan2(a, h)
-        tangential = math.atan2(b, h)
-        radial_rate = (ad * h - a * hd) / (a * a + h * h)
-        tangential_rate = (bd * h - b * hd) / (b * b + h * h)
-        return radial, tangential, radial_rate, tangential_rate
+        return jib_frame(
+            self.relative_state(), slew.position, slew.velocity, math.cos, math.sin, math.atan2
+        )
 
     def swing_angle(self) -> float:
         """Angle between the cable and the vertical (rad)."""
@@ -449,6 +543,7 @@ class TowerCraneModel:
         ptr = self._ptr
         space_ptr = self.space._space
         accel = self._accel
+        kinematics = suspension_kinematics
         p, v = _get_position(ptr), _get_velocity(ptr)
         px, py, vx, vy = p.x, p.y, v.x, v.y
         # first-same-as-last: while the accelerations hold and nothing jumps, the
@@ -468,7 +563,7 @@ class TowerCraneModel:
                 pw += j2
                 rd += j3
                 lr += j4
-                vx, vy = self._cable_impulse(
+                vx, vy = cable_impulse(
                     px - (bx + r * c),
                     py - (by + r * s),
                     vx,
@@ -480,9 +575,11 @@ class TowerCraneModel:
                     ln,
                     lr0,
                     lr,
+                    math.sqrt,
+                    max,
                 )
             if jumped or end is None:
-                kin = self._kinematics(bx, by, bvx, bvy, ps, pw, r, rd, ln, lr, acc_in, c, s)
+                kin = kinematics(bx, by, bvx, bvy, ps, pw, r, rd, ln, lr, acc_in, c, s)
                 a0 = accel(px, py, vx, vy, kin, zeta)
             elif acc_in != last_acc_in:
                 # same state, new drive accelerations: only the tension's
@@ -514,7 +611,7 @@ class TowerCraneModel:
             rd += a_r * dt
             lr += a_l * dt
             c, s = cos(ps), sin(ps)
-            end = self._kinematics(bx, by, bvx, bvy, ps, pw, r, rd, ln, lr, acc_in, c, s)
+            end = kinematics(bx, by, bvx, bvy, ps, pw, r, rd, ln, lr, acc_in, c, s)
             hx, hy = vx + 0.5 * a0[0] * dt, vy + 0.5 * a0[1] * dt
             px, py = px + hx * dt, py + hy * dt
             # the end acceleration at the predicted velocity (no corrector pass:
@@ -535,68 +632,22 @@ class TowerCraneModel:
         if not self.out_of_reach:
             sx, sy, svx, svy, _, _, ln, lr, _ = end
             dx, dy, wx, wy = px - sx, py - sy, vx - svx, vy - svy
-            dz = -math.sqrt(ln * ln - dx * dx - dy * dy)
-            self._relative = (dx, dy, dz, wx, wy, (ln * lr - (dx * wx + dy * wy)) / dz)
+            dz, dzd = relative_height(dx, dy, wx, wy, ln, lr, math.sqrt)
+            self._relative = (dx, dy, dz, wx, wy, dzd)
             self._suspension = (sx, sy)
         self.time += n * dt
-
-    @staticmethod
-    def _kinematics(bx, by, bvx, bvy, ps, pw, r, rd, ln, lr, acc_in, c, s):
-        """Suspension point position, velocity and acceleration, and the hoist state."""
-        a_bx, a_by, a_ps, a_r, a_l = acc_in
-        radial = a_r - r * pw * pw
-        tangential = 2.0 * rd * pw + r * a_ps
-        return (
-            bx + r * c,
-            by + r * s,
-            bvx + rd * c - r * pw * s,
-            bvy + rd * s + r * pw * c,
-            a_bx + radial * c - tangential * s,
-            a_by + radial * s + tangential * c,
-            ln,
-            lr,
-            a_l,
-        )
 
     def _accel(self, px, py, vx, vy, kin, zeta):
         """Payload's horizontal acceleration (m/s^2) under the exact cable tension.
 
         Returns None once the swing reaches :data:`MAX_SWING`.
         """
-        sx, sy, svx, svy, sax, say, ln, lr, la = kin
+        sx, sy, svx, svy, _, _, ln, _, _ = kin
         dx, dy, wx, wy = px - sx, py - sy, vx - svx, vy - svy
         rho2 = dx * dx + dy * dy
         if rho2 >= (ln * _SIN_MAX) ** 2:
             return None
-        g = self._g
-        dz = -math.sqrt(ln * ln - rho2)
-        dzd = (ln * lr - (dx * wx + dy * wy)) / dz
-        tm = (
-            -g * dz - (dx * sax + dy * say) + wx * wx + wy * wy + dzd * dzd - ln * la - lr * lr
-        ) / ln
-        ax = -tm * dx / ln
-        ay = -tm * dy / ln
-        if zeta > 0.0:
-            cd = 2.0 * zeta * math.sqrt(g / ln)
-            ax -= cd * (wx - lr * dx / ln)
-            ay -= cd * (wy - lr * dy / ln)
-        return ax, ay
-
-    @staticmethod
-    def _cable_impulse(dx, dy, vx, vy, svx0, svy0, svx1, svy1, ln, lr0, lr1):
-        """Payload velocity after the suspension point's velocity jumps from 0 to 1.
-
-        The payload keeps its velocity except for an impulse along the cable
-        that sets the cable's radial rate to the hoist's (``dx, dy``: offset
-        from the suspension point, m).
-        """
-        dz = -math.sqrt(max(ln * ln - dx * dx - dy * dy, 1e-300))
-        # the payload's vertical velocity just before the jump (constraint with old rates)
-        vz = (ln * lr0 - (dx * (vx - svx0) + dy * (vy - svy0))) / dz
-        wx, wy = vx - svx1, vy - svy1
-        ux, uy, uz = dx / ln, dy / ln, dz / ln
-        lam = lr1 - (wx * ux + wy * uy + vz * uz)
-        return vx + lam * ux, vy + lam * uy
+        return tension_acceleration(dx, dy, wx, wy, rho2, kin, zeta, self._g, math.sqrt)
 
     # ------------------------------------------------------------ modal model
     def modal_model(self) -> ModalModel:
@@ -618,3 +669,245 @@ class TowerCraneModel:
         w = math.sqrt(cfg.gravity / ln)
         z = cfg.damping_ratio
         return ModalModel([w, w], [z, z], gains, INPUTS, ("radial", "tangential"))
+
+
+def _atan2(y: np.ndarray, x: np.ndarray) -> np.ndarray:
+    return map_float(math.atan2, y, x)
+
+
+class TowerCraneBatch:
+    """``n`` tower cranes of one configuration in one Chipmunk space: a vector env's physics.
+
+    Each payload is a body of a :class:`~crane_envs.physics.chipmunk.RawSpace`
+    (no shapes, no joints: nothing couples them); the velocity-Verlet
+    substep of :meth:`TowerCraneModel.step` runs over numpy arrays with this
+    module's shared formulas, taking for each crane the branch the single
+    model takes (a jump, a fresh start, new drive accelerations or none), so
+    crane ``i`` follows exactly the :class:`TowerCraneModel` it was loaded
+    from (:meth:`load`).
+
+    Parameters
+    ----------
+    config : TowerCraneConfig
+        Physical configuration (shared).
+    n : int
+        Number of cranes, >= 1.
+    """
+
+    def __init__(self, config: TowerCraneConfig, n: int) -> None:
+        cfg = config
+        self.config = cfg
+        self.n = int(n)
+        self.dt = cfg.physics_dt
+        self._g = cfg.gravity
+        self.drives = [
+            DriveBatch(cfg.base, n),
+            DriveBatch(cfg.base, n),
+            DriveBatch(cfg.slew, n),
+            DriveBatch(cfg.trolley, n, *cfg.radius_limits),
+            DriveBatch(cfg.hoist, n, *cfg.cable_length_limits),
+        ]
+        m = cfg.payload_mass
+        moment = pymunk.moment_for_circle(m, 0.0, 0.05)
+        self.space = RawSpace([m] * n, [moment] * n, [], (0.0, 0.0), 10, np.zeros((n, 2)))
+        self.out_of_reach = np.zeros(n, dtype=bool)
+        self._has_end = np.zeros(n, dtype=bool)
+        self._last_acc = np.zeros((5, n))
+        self._end = np.zeros((9, n))
+        self._last_a = np.zeros((2, n))
+        self._relative = np.zeros((6, n))
+        self._suspension = np.zeros((2, n))
+
+    def load(self, i: int, model: TowerCraneModel) -> None:
+        """Give crane ``i`` the state of ``model`` (a freshly built crane, never stepped)."""
+        sp = self.space
+        p, v = model.payload_body.position, model.payload_body.velocity
+        sp.set_positions(np.array([[p.x, p.y]]), [i])
+        sp.velocity[i] = (v.x, v.y)
+        sp.force[i] = 0.0
+        for batch, drive in zip(self.drives, model._drive_list, strict=True):
+            batch.load(i, drive)
+        self.out_of_reach[i] = model.out_of_reach
+        self._has_end[i] = False
+        self._relative[:, i] = model.relative_state()
+        self._suspension[:, i] = model.suspension()
+
+    # ------------------------------------------------------------------ state
+    def relative_state(self) -> np.ndarray:
+        """Each payload's 3-D offset and rates, shape (6, n) (:meth:`TowerCraneModel.relative_state`)."""
+        return self._relative
+
+    def suspension(self) -> np.ndarray:
+        """Horizontal position of each suspension point (m), shape (2, n)."""
+        return self._suspension
+
+    def jib_frame_swing(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Radial and tangential swing angles and rates (:meth:`TowerCraneModel.jib_frame_swing`)."""
+        slew = self.drives[2]
+        return jib_frame(
+            tuple(self._relative), slew.position, slew.velocity, np.cos, np.sin, _atan2
+        )
+
+    def drives_still(self) -> np.ndarray:
+        """Whether every drive of each crane is still."""
+        still = self.drives[0].still()
+        for d in self.drives[1:]:
+            still &= d.still()
+        return still
+
+    def effort(self) -> list[np.ndarray]:
+        """Each drive's velocity variation so far, in input order."""
+        return [d.velocity_variation for d in self.drives]
+
+    # -------------------------------------------------------------- dynamics
+    def set_commands(self, commands: np.ndarray) -> None:
+        """Velocity commands, shape ``(5, n)`` in ``INPUTS`` order."""
+        for drive, cmd in zip(self.drives, commands, strict=True):
+            drive.set_commands(cmd)
+
+    def _accel(
+        self, px: Any, py: Any, vx: Any, vy: Any, kin: tuple[Any, ...]
+    ) -> tuple[Any, Any, np.ndarray]:
+        """:meth:`TowerCraneModel._accel` of every crane, and where the swing is out of reach."""
+        sx, sy, svx, svy, _, _, ln, _, _ = kin
+        dx, dy, wx, wy = px - sx, py - sy, vx - svx, vy - svy
+        rho2 = dx * dx + dy * dy
+        out = rho2 >= (ln * _SIN_MAX) ** 2
+        if out.any():
+            rho2 = np.where(out, 0.0, rho2)
+        ax, ay = tension_acceleration(
+            dx, dy, wx, wy, rho2, kin, self.config.damping_ratio, self._g, np.sqrt
+        )
+        return ax, ay, out
+
+    def step(self, n_substeps: int) -> None:
+        """Advance every crane ``n_substeps`` substeps (as :meth:`TowerCraneModel.step`)."""
+        dt = self.dt
+        n = n_substeps
+        sp = self.space
+        drives = self.drives
+        d0, d1, d2, d3, d4 = drives
+        bx, bvx, by, bvy = d0.position, d0.velocity, d1.position, d1.velocity
+        ps, pw, r, rd, ln, lr = (
+            d2.position, d2.velocity, d3.position, d3.velocity, d4.position, d4.velocity
+        )  # fmt: skip
+        bx, bvx, by, bvy, ps, pw, r, rd, ln, lr = (
+            x.copy() for x in (bx, bvx, by, bvy, ps, pw, r, rd, ln, lr)
+        )
+        profiles = [d.profile(n, dt) for d in drives]
+        any_jump = any(d.jumped for d in drives)
+        frozen = self.out_of_reach.copy()  # cranes no longer integrated
+        m = self.config.payload_mass
+        p, v = sp.position, sp.velocity
+        px, py, vx, vy = p[:, 0].copy(), p[:, 1].copy(), v[:, 0].copy(), v[:, 1].copy()
+        last_acc = self._last_acc
+        end = tuple(self._end)
+        last_a = (self._last_a[0], self._last_a[1])
+        has_end = self._has_end.copy()
+        c, s = np.cos(ps), np.sin(ps)
+        for i in range(n):
+            acc_in = tuple(pr[1][i] for pr in profiles)
+            jumps = [pr[0][i] for pr in profiles]
+            jumped = np.zeros(self.n, dtype=bool)
+            if any_jump:
+                for j in jumps:
+                    jumped |= j != 0.0
+            if jumped.any():
+                j0, j1, j2, j3, j4 = jumps
+                svx0 = bvx + rd * c - r * pw * s
+                svy0 = bvy + rd * s + r * pw * c
+                lr0 = lr
+                bvx, bvy, pw, rd, lr = bvx + j0, bvy + j1, pw + j2, rd + j3, lr + j4
+                ivx, ivy = cable_impulse(
+                    px - (bx + r * c), py - (by + r * s), vx, vy, svx0, svy0,
+                    bvx + rd * c - r * pw * s, bvy + rd * s + r * pw * c, ln, lr0, lr,
+                    np.sqrt, np.maximum,
+                )  # fmt: skip
+                vx = np.where(jumped, ivx, vx)
+                vy = np.where(jumped, ivy, vy)
+            fresh = jumped | ~has_end
+            changed = np.zeros(self.n, dtype=bool)
+            for a_new, a_old in zip(acc_in, last_acc, strict=True):
+                changed |= a_new != a_old
+            changed &= ~fresh
+            a0x, a0y = last_a
+            out = np.zeros(self.n, dtype=bool)
+            if fresh.any():
+                kin = suspension_kinematics(bx, by, bvx, bvy, ps, pw, r, rd, ln, lr, acc_in, c, s)
+                fx, fy, out0 = self._accel(px, py, vx, vy, kin)
+                a0x, a0y = np.where(fresh, fx, a0x), np.where(fresh, fy, a0y)
+                out |= fresh & out0
+            if changed.any():
+                # same state, new drive accelerations: correct the last acceleration
+                d_bx, d_by, d_ps, d_r, d_l = (a - b for a, b in zip(acc_in, last_acc, strict=True))
+                dsax = d_bx + d_r * c - r * d_ps * s
+                dsay = d_by + d_r * s + r * d_ps * c
+                dx, dy = px - end[0], py - end[1]
+                dtm = -(dx * dsax + dy * dsay + ln * d_l) / ln
+                a0x = np.where(changed, last_a[0] - dtm * dx / ln, a0x)
+                a0y = np.where(changed, last_a[1] - dtm * dy / ln, a0y)
+            # advance the drives' coordinates to the end of the substep
+            a_bx, a_by, a_ps, a_r, a_l = acc_in
+            bx = bx + (bvx + 0.5 * a_bx * dt) * dt
+            by = by + (bvy + 0.5 * a_by * dt) * dt
+            ps = ps + (pw + 0.5 * a_ps * dt) * dt
+            r = r + (rd + 0.5 * a_r * dt) * dt
+            ln = ln + (lr + 0.5 * a_l * dt) * dt
+            bvx, bvy, pw, rd, lr = (
+                bvx + a_bx * dt, bvy + a_by * dt, pw + a_ps * dt, rd + a_r * dt, lr + a_l * dt
+            )  # fmt: skip
+            c, s = np.cos(ps), np.sin(ps)
+            new_end = suspension_kinematics(bx, by, bvx, bvy, ps, pw, r, rd, ln, lr, acc_in, c, s)
+            hx, hy = vx + 0.5 * a0x * dt, vy + 0.5 * a0y * dt
+            nx, ny = px + hx * dt, py + hy * dt
+            a1x, a1y, out1 = self._accel(nx, ny, hx + 0.5 * a0x * dt, hy + 0.5 * a0y * dt, new_end)
+            out |= out1
+            newly = out & ~frozen
+            frozen |= out
+            live = ~frozen
+            if newly.any():
+                self.out_of_reach |= newly
+            keep_p, keep_v = p[frozen].copy(), v[frozen].copy()
+            v[:, 0], v[:, 1] = hx, hy
+            sp.force[:, 0] = 0.5 * m * a1x
+            sp.force[:, 1] = 0.5 * m * a1y
+            _space_step(sp._space, dt)
+            if frozen.any():  # the single model stops integrating them
+                p[frozen], v[frozen] = keep_p, keep_v
+                sp.force[frozen] = 0.0
+            px, py, vx, vy = p[:, 0].copy(), p[:, 1].copy(), v[:, 0].copy(), v[:, 1].copy()
+            end = tuple(np.where(live, x, y) for x, y in zip(new_end, end, strict=True))
+            last_acc = np.where(live, np.array(acc_in), last_acc)
+            last_a = (np.where(live, a1x, last_a[0]), np.where(live, a1y, last_a[1]))
+            has_end = has_end | live
+        sp.mark_stepped(dt)
+        self._end = np.array(end)
+        self._last_acc = np.asarray(last_acc)
+        self._last_a = np.array(last_a)
+        self._has_end = has_end
+        # the relative state: from the end of the step, or from the drives once out of reach
+        sx, sy, svx, svy = end[0], end[1], end[2], end[3]
+        lnv, lrv = end[6], end[7]
+        dx, dy, wx, wy = px - sx, py - sy, vx - svx, vy - svy
+        if frozen.any():
+            cs = frozen
+            psi, rr = d2.position, d3.position
+            w, rdd = d2.velocity, d3.velocity
+            cc, ss = np.cos(psi), np.sin(psi)
+            fsx, fsy = d0.position + rr * cc, d1.position + rr * ss
+            fsvx = d0.velocity + rdd * cc - rr * w * ss
+            fsvy = d1.velocity + rdd * ss + rr * w * cc
+            sx, sy = np.where(cs, fsx, sx), np.where(cs, fsy, sy)
+            dx, dy = np.where(cs, px - fsx, dx), np.where(cs, py - fsy, dy)
+            wx, wy = np.where(cs, vx - fsvx, wx), np.where(cs, vy - fsvy, wy)
+            lnv, lrv = np.where(cs, d4.position, lnv), np.where(cs, d4.velocity, lrv)
+            rho2 = dx * dx + dy * dy
+            dz_out = -np.sqrt(np.maximum(lnv * lnv - rho2, (lnv * _COS_MAX) ** 2))
+            # (the frozen cranes' value of this is discarded)
+            dz_in = -np.sqrt(np.maximum(lnv * lnv - dx * dx - dy * dy, 0.0))
+            dz = np.where(cs, dz_out, dz_in)
+            dzd = (lnv * lrv - (dx * wx + dy * wy)) / dz
+        else:
+            dz, dzd = relative_height(dx, dy, wx, wy, lnv, lrv, np.sqrt)
+        self._relative = np.array([dx, dy, dz, wx, wy, dzd])
+        self._suspension = np.array([sx, sy])
