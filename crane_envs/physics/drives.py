@@ -427,6 +427,9 @@ class DriveBatch:
         jumps = np.zeros((n, self.n))
         rest: NDArray[np.bool_] | None = None  # drives left to advance substep by substep
         self.jumped = False
+        if not (self.velocity.any() or self.command.any() or self.pending_jump.any()):
+            # every drive still and commanded to stay still: nothing moves (as Drive.profile)
+            return jumps, np.zeros((n, self.n))
         if n > 1 and spec.time_constant == 0.0:
             x0, v0 = self.position, self.velocity
             cmd = self._effective_command(x0, self.command)
