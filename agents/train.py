@@ -34,7 +34,7 @@ from pathlib import Path
 from typing import Any
 
 HYPERPARAMS = Path(__file__).parent / "hyperparams"
-RUN_KEYS = ("n_timesteps", "n_envs", "env_kwargs", "randomize", "normalize", "residual")
+RUN_KEYS = ("n_timesteps", "n_envs", "env_kwargs", "randomize", "normalize", "residual", "vec_env")
 """Config keys that belong to the run, not to the SB3 algorithm."""
 
 
@@ -465,12 +465,30 @@ def train(
     torch.set_num_threads(int(threads))
 
     residual = config.get("residual") or None
-    vec_env = make_vec_env(
-        lambda: make_env(env_id, merged_env_kwargs, randomize, residual),
-        n_envs=n_envs,
-        seed=seed,
-        wrapper_class=Monitor,
-    )
+    kind = config.get("vec_env", "dummy")
+    if kind not in ("dummy", "native"):
+        raise ValueError(f"vec_env must be 'dummy' or 'native', got {kind!r}")
+    if kind == "native":
+        # the native vector env of N cranes in one space, through the SB3 adapter
+        if randomize or residual:
+            raise ValueError(
+                "vec_env 'native' steps the registered env as it is: it cannot be combined "
+                "with randomize or residual (set them to {} / null)"
+            )
+        from stable_baselines3.common.vec_env import VecMonitor
+
+        from agents.vec_env import make_native_vec_env
+
+        vec_env = VecMonitor(
+            make_native_vec_env(env_id, n_envs, seed, **_env_kwargs(merged_env_kwargs))
+        )
+    else:
+        vec_env = make_vec_env(
+            lambda: make_env(env_id, merged_env_kwargs, randomize, residual),
+            n_envs=n_envs,
+            seed=seed,
+            wrapper_class=Monitor,
+        )
     # evaluated on full episodes of the band it trains on (fixed seeds draw the same
     # plants each time)
     eval_env = make_env(env_id, merged_env_kwargs, randomize)

@@ -4,7 +4,10 @@
 # rewards, saved as vecnormalize.pkl beside the model) and `residual` (a
 # feedback correction of a baseline policy: base, scale, deadband, window,
 # reward; see agents.residual; null for none) are the run's; every other key
-# goes to stable_baselines3.PPO.
+# goes to stable_baselines3.PPO. `vec_env`: `dummy` (SB3's DummyVecEnv of
+# n_envs single envs, the default) or `native` (the env's native vector env of
+# n_envs cranes in one pymunk space through agents.vec_env; not with
+# randomize or residual).
 default:
   n_timesteps: 200000
   n_envs: 4

@@ -384,7 +384,7 @@ class DriveBatch:
         """:meth:`Drive.advance` of the drives ``index`` (None: all); their jumps and accelerations."""
         sel = slice(None) if index is None else index
         spec = self.spec
-        jump = self.pending_jump[sel]
+        jump = self.pending_jump[sel].copy()  # (a view for index None, rewritten below)
         v0 = self.velocity[sel] + jump
         position = self.position[sel]
         cmd = self._effective_command(position, self.command[sel])

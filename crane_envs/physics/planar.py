@@ -158,7 +158,7 @@ def double_pendulum_damping_forces(
     matrix: tuple[Any, Any, Any, Any],
     hypot: Any,
 ) -> tuple[Any, Any, Any, Any]:
-    """Damping forces (N) on the hook and the payload: ``(f1x, f1y, f2x, f2y)``.
+    r"""Damping forces (N) on the hook and the payload: ``(f1x, f1y, f2x, f2y)``.
 
     ``hook`` and ``payload`` are ``(x, y, vx, vy)`` relative to the trolley;
     ``matrix`` is :func:`_double_pendulum_damping`'s ``C``; the forces are the

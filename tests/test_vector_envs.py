@@ -1,0 +1,360 @@
+"""Native vector envs: the vector API contract and exact agreement with N single envs.
+
+The reference is gymnasium's own ``SyncVectorEnv`` over the single envs (the
+same ids through ``gymnasium.make``), which runs the single envs' code and
+gymnasium's autoreset and info layout, independently of the batched models:
+for the same seeds every observation, reward, flag and info must be
+identical, bit for bit, across autoresets.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+import pickle
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import data_equivalence
+from gymnasium.vector import AutoresetMode
+
+import crane_envs  # noqa: F401
+from crane_envs.envs.planar import PlanarCraneVectorEnv
+from crane_envs.envs.tower import TowerCraneVectorEnv
+from crane_envs.physics.drives import Drive, DriveBatch, DriveSpec
+
+PLANAR = "crane_envs/PlanarCrane-v0"
+TOWER = "crane_envs/TowerCrane-v0"
+# short episodes so that every case goes through autoresets; the default drive
+# is acceleration-limited (the realistic one), the lagged one has a time constant
+CASES = [
+    (PLANAR, {"episode_duration": 0.6}),
+    (PLANAR, {"damping_ratio": 0.05, "hoist": True, "episode_duration": 0.7}),
+    (
+        PLANAR,
+        {
+            "double_pendulum": True,
+            "hoist": True,
+            "actuated": ("trolley", "hoist"),
+            "damping_ratio": 0.03,
+            "episode_duration": 0.5,
+        },
+    ),
+    (PLANAR, {"two_drives": True, "ideal_drive": True, "episode_duration": 0.4}),
+    (PLANAR, {"drive_time_constant": 0.1, "damping_ratio": 0.02, "episode_duration": 0.4}),
+    (TOWER, {"episode_duration": 0.6}),
+    (
+        TOWER,
+        {
+            "actuated": ("base_x", "base_y", "slew", "trolley", "hoist"),
+            "base_direction": "random",
+            "slew_distance": (0.2, 1.0),
+            "trolley_distance": (0.1, 0.4),
+            "hoist_distance": (0.1, 0.4),
+            "ideal_drive": True,
+            "damping_ratio": 0.05,
+            "episode_duration": 0.5,
+        },
+    ),
+    (TOWER, {"physics_dt": 0.005, "drive_time_constant": 0.1, "damping_ratio": 0.02,
+             "episode_duration": 0.5}),  # fmt: skip
+]
+N = 3
+
+
+def native(env_id, n=N, **kwargs):
+    return gym.make_vec(env_id, num_envs=n, vectorization_mode="vector_entry_point", **kwargs)
+
+
+def sync(env_id, n=N, **kwargs):
+    return gym.make_vec(env_id, num_envs=n, vectorization_mode="sync", **kwargs)
+
+
+def assert_infos_equal(a, b, where=""):
+    assert sorted(a) == sorted(b), (where, sorted(a), sorted(b))
+    for key in a:
+        x, y = a[key], b[key]
+        if isinstance(x, dict):
+            assert_infos_equal(x, y, f"{where}.{key}")
+        else:
+            x, y = np.asarray(x), np.asarray(y)
+            assert x.dtype == y.dtype, (where, key, x.dtype, y.dtype)
+            assert x.tolist() == y.tolist(), (where, key, x, y)
+
+
+def run_both(env_id, kwargs, seed, steps, low=-1.5, high=1.5, options=None):
+    vec, ref = native(env_id, **kwargs), sync(env_id, **kwargs)
+    assert vec.metadata["autoreset_mode"] == AutoresetMode.NEXT_STEP
+    obs, info = vec.reset(seed=seed, options=options)
+    obs_r, info_r = ref.reset(seed=seed, options=options)
+    assert obs.tobytes() == obs_r.tobytes()
+    assert_infos_equal(info, info_r, "reset")
+    rng = np.random.default_rng(seed)
+    ends, reasons = 0, set()
+    for t in range(steps):
+        actions = rng.uniform(low, high, vec.action_space.shape).astype(np.float32)
+        out, out_r = vec.step(actions), ref.step(actions)
+        assert out[0].tobytes() == out_r[0].tobytes(), t
+        for k in (1, 2, 3):
+            assert out[k].dtype == out_r[k].dtype
+            assert out[k].tolist() == out_r[k].tolist(), (t, k)
+        assert_infos_equal(out[4], out_r[4], f"step {t}")
+        assert np.isfinite(out[0]).all() and np.isfinite(out[1]).all()
+        ends += int(np.sum(out[2] | out[3]))
+        if "termination_reason" in out[4]:
+            reasons |= set(out[4]["termination_reason"][out[4]["_termination_reason"]])
+    vec.close()
+    ref.close()
+    return ends, reasons
+
+
+@pytest.mark.parametrize("seed", [0, 11])
+@pytest.mark.parametrize("env_id, kwargs", CASES)
+def test_native_vector_env_matches_single_envs_exactly_across_autoresets(env_id, kwargs, seed):
+    ends, _ = run_both(env_id, kwargs, seed, 45)
+    assert ends >= N  # every env went through at least one autoreset
+
+
+def test_planar_rail_end_terminations_match_the_single_envs():
+    kwargs = {"move_distance": (2.0, 2.0), "rail_limits": (-1.1, 1.1), "episode_duration": 3.0}
+    _, reasons = run_both(PLANAR, kwargs, 5, 120, low=0.9, high=1.0)
+    assert "rail_end" in reasons
+
+
+def test_tower_swing_limit_terminations_match_the_single_envs():
+    # a payload started near the cable's reach, whipped by fast slewing
+    kwargs = {"episode_duration": 2.0, "slew_max_speed": 2.0, "slew_max_acceleration": 20.0}
+    options = {"swing": (0.0, 1.1, 0.0, 3.0)}
+    _, reasons = run_both(TOWER, kwargs, 2, 60, low=-1.0, high=1.0, options=options)
+    assert "swing_limit" in reasons
+
+
+def test_seed_lists_and_unseeded_resets_follow_the_single_envs():
+    vec, ref = native(PLANAR), sync(PLANAR)
+    seeds = [5, 17, 2]
+    assert vec.reset(seed=seeds)[0].tobytes() == ref.reset(seed=seeds)[0].tobytes()
+    # a reset without a seed continues each env's generator, as gymnasium's envs do
+    assert vec.reset()[0].tobytes() == ref.reset()[0].tobytes()
+    single = gym.make(PLANAR)
+    first = single.reset(seed=17)[0]
+    assert native(PLANAR).reset(seed=[5, 17, 2])[0][1].tobytes() == first.tobytes()
+    with pytest.raises(ValueError, match="seed"):
+        vec.reset(seed=[1, 2])
+
+
+@pytest.mark.parametrize("env_id", [PLANAR, TOWER])
+def test_vector_api_contract_spaces_shapes_and_dtypes(env_id):
+    vec = native(env_id, 4)
+    single = gym.make(env_id)
+    assert vec.num_envs == 4
+    assert vec.single_observation_space == single.observation_space
+    assert vec.single_action_space == single.action_space
+    assert vec.observation_space.shape == (4, *single.observation_space.shape)
+    assert vec.action_space.shape == (4, *single.action_space.shape)
+    obs, info = vec.reset(seed=0)
+    assert obs.dtype == np.float32 and obs in vec.observation_space
+    assert info["swing_amplitude"].shape == (4,) and info["_swing_amplitude"].all()
+    vec.action_space.seed(0)
+    obs, reward, terminated, truncated, info = vec.step(vec.action_space.sample())
+    assert obs.shape == (4, *single.observation_space.shape) and obs.dtype == np.float32
+    assert obs in vec.observation_space
+    assert reward.shape == (4,) and reward.dtype == np.float64
+    assert terminated.dtype == np.bool_ and truncated.dtype == np.bool_
+    assert set(info["reward_terms"]) >= {"swing", "position", "effort"}
+    # the same seed gives the same data; returned arrays are the caller's
+    again = native(env_id, 4)
+    assert data_equivalence(again.reset(seed=0), vec.reset(seed=0), exact=True)
+    obs, _ = vec.reset(seed=0)
+    obs[:] = np.nan
+    assert np.isfinite(vec.step(np.zeros(vec.action_space.shape, np.float32))[0]).all()
+    vec.close()
+    assert vec.closed
+    fresh = native(env_id)
+    with pytest.raises(RuntimeError, match="reset"):
+        fresh.step(np.zeros(fresh.action_space.shape, np.float32))
+
+
+@pytest.mark.parametrize("env_id", [PLANAR, TOWER])
+@pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])
+def test_non_finite_actions_raise_naming_actions_and_leave_every_env_unchanged(env_id, bad):
+    vec, twin = native(env_id), native(env_id)
+    for v in (vec, twin):
+        v.reset(seed=1)
+        v.step(np.full(v.action_space.shape, 0.7, np.float32))
+    actions = np.full(vec.action_space.shape, -0.3, np.float32)
+    poisoned = actions.copy()
+    poisoned[1, 0] = bad
+    with pytest.raises(ValueError, match=r"actions must be finite; envs \[1\]"):
+        vec.step(poisoned)
+    a, b = vec.step(actions), twin.step(actions)
+    assert a[0].tobytes() == b[0].tobytes() and a[1].tolist() == b[1].tolist()
+
+
+@pytest.mark.parametrize(
+    "actions",
+    [np.zeros((N + 1, 1)), np.zeros(N), [["a"]] * N, np.zeros((N, 1), dtype=complex), None],
+)
+def test_malformed_actions_raise_naming_actions(actions):
+    vec = native(PLANAR)
+    vec.reset(seed=0)
+    with pytest.raises(ValueError, match="actions must be an array of real numbers"):
+        vec.step(actions)
+
+
+@pytest.mark.parametrize("num_envs", [0, -2, 1.5, True, "4"])
+def test_bad_num_envs_raise_naming_num_envs(num_envs):
+    with pytest.raises(ValueError, match="num_envs"):
+        PlanarCraneVectorEnv(num_envs=num_envs)
+
+
+def test_bad_env_arguments_raise_as_for_the_single_env():
+    with pytest.raises(ValueError, match="cable_length"):
+        native(PLANAR, cable_length=-1.0)
+    with pytest.raises(TypeError):
+        native(TOWER, no_such_argument=1)
+
+
+def test_clipped_actions_are_counted_per_env():
+    vec = native(PLANAR, 2, episode_duration=0.2)
+    vec.reset(seed=0)
+    actions = np.array([[5.0], [0.5]], np.float32)
+    for _ in range(10):
+        *_, info = vec.step(actions)
+    metrics = info["episode_metrics"]
+    assert metrics["_clipped_steps"].all()
+    assert metrics["clipped_steps"].tolist() == [10, 0]
+
+
+@pytest.mark.parametrize("env_id", [PLANAR, TOWER])
+@pytest.mark.parametrize("clone", [pickle.loads, copy.deepcopy])
+def test_vector_env_pickles_and_deep_copies_mid_episode_and_continues_identically(env_id, clone):
+    vec = native(env_id, episode_duration=0.4, damping_ratio=0.02)
+    vec.reset(seed=3)
+    rng = np.random.default_rng(1)
+    for _ in range(7):
+        vec.step(rng.uniform(-1, 1, vec.action_space.shape).astype(np.float32))
+    twin = clone(pickle.dumps(vec)) if clone is pickle.loads else clone(vec)
+    for t in range(25):  # past an autoreset
+        actions = rng.uniform(-1, 1, vec.action_space.shape).astype(np.float32)
+        a, b = vec.step(actions), twin.step(actions)
+        assert a[0].tobytes() == b[0].tobytes(), t
+        assert a[1].tolist() == b[1].tolist(), t
+
+
+def test_reset_mask_resets_only_those_envs():
+    vec, ref = native(PLANAR), sync(PLANAR)
+    vec.reset(seed=4)
+    ref.reset(seed=4)
+    actions = np.full(vec.action_space.shape, 0.4, np.float32)
+    vec.step(actions)
+    ref.step(actions)
+    mask = np.array([False, True, False])
+    a, info = vec.reset(options={"reset_mask": mask})
+    b, _ = ref.reset(options={"reset_mask": mask.copy()})
+    assert a.tobytes() == b.tobytes()
+    assert info["_swing_amplitude"].tolist() == [False, True, False]
+    assert vec.step(actions)[0].tobytes() == ref.step(actions)[0].tobytes()
+    with pytest.raises(ValueError, match="reset_mask"):
+        vec.reset(options={"reset_mask": [True, False, True]})
+
+
+@pytest.mark.parametrize(
+    "spec, lower, upper",
+    [
+        (DriveSpec(0.5, 1.0), -math.inf, math.inf),
+        (DriveSpec(0.5, 1.0), -0.05, 0.05),  # end stops
+        (DriveSpec(0.5, 1.0, ideal=True), -0.05, 0.05),
+        (DriveSpec(0.5, 1.0, time_constant=0.05), -0.05, 0.05),
+        (DriveSpec(0.5, math.inf), -math.inf, math.inf),
+    ],
+)
+@pytest.mark.parametrize("substeps", [1, 10])
+def test_drive_batch_follows_drive_exactly(spec, lower, upper, substeps):
+    rng = np.random.default_rng(7)
+    n, dt = 6, 0.002
+    drives = [Drive(spec, 0.0, lower, upper) for _ in range(n)]
+    batch = DriveBatch(spec, n, lower, upper)
+    for _ in range(150):
+        cmd = rng.choice([-0.6, -0.5, 0.0, 0.01, 0.3, 0.5], n) * rng.uniform(0.9, 1.0, n)
+        batch.set_commands(cmd)
+        jumps, accels = batch.profile(substeps, dt)
+        for i, d in enumerate(drives):
+            d.set_command(float(cmd[i]))
+            j, a = d.profile(substeps, dt)
+            assert jumps[:, i].tolist() == j and accels[:, i].tolist() == a
+            assert (batch.position[i], batch.velocity[i]) == (d.position, d.velocity)
+            assert batch.velocity_variation[i] == d.velocity_variation
+            assert batch.pending_jump[i] == d._pending_jump
+
+
+@pytest.mark.parametrize("cls", [PlanarCraneVectorEnv, TowerCraneVectorEnv])
+def test_vector_envs_are_registered_as_vector_entry_points(cls):
+    env_id = PLANAR if cls is PlanarCraneVectorEnv else TOWER
+    assert isinstance(native(env_id, 2), cls)
+
+
+def test_bench_prints_the_vector_columns(capsys):
+    from crane_envs.bench import main
+
+    main(["--steps", "200", "--rounds", "1", "--sizes", "8", "--envs", PLANAR, "--no-accuracy"])
+    out = capsys.readouterr().out
+    assert "| PlanarCrane-v0 |" in out and "N=8" in out
+    row = next(line for line in out.splitlines() if line.startswith("| PlanarCrane-v0"))
+    assert row.count("x)") == 2  # single and N=8, each with its ratio
+
+
+# ------------------------------------------------------------------ SB3 adapter
+def test_sb3_adapter_converts_next_step_autoreset_to_same_step():
+    pytest.importorskip("stable_baselines3")
+    from agents.vec_env import NativeVecEnv
+
+    kwargs = {"episode_duration": 0.3}
+    adapter = NativeVecEnv(native(PLANAR, **kwargs))
+    twin = native(PLANAR, **kwargs)  # stepped by hand with gymnasium's semantics
+    adapter.seed(8)
+    obs = adapter.reset()
+    assert obs.tobytes() == twin.reset(seed=8)[0].tobytes()
+    rng = np.random.default_rng(3)
+    ends = 0
+    for _ in range(40):
+        actions = rng.uniform(-1, 1, (N, 1)).astype(np.float32)
+        adapter.step_async(actions)
+        obs, rewards, dones, infos = adapter.step_wait()
+        final, r, term, trunc, _ = twin.step(actions)
+        assert rewards.tolist() == r.astype(np.float32).tolist()
+        assert dones.tolist() == (term | trunc).tolist()
+        if dones.any():
+            ends += int(dones.sum())
+            # gymnasium resets those envs on its next step (their actions ignored)
+            reset_obs, *_ = twin.step(actions)
+        for i in range(N):
+            if dones[i]:
+                assert infos[i]["terminal_observation"].tobytes() == final[i].tobytes()
+                assert infos[i]["TimeLimit.truncated"] == bool(trunc[i] and not term[i])
+                assert infos[i]["episode"]["l"] == 15
+                assert "residual_swing" in infos[i]["episode_metrics"]
+                assert obs[i].tobytes() == reset_obs[i].tobytes()
+            else:
+                assert obs[i].tobytes() == final[i].tobytes()
+                assert "terminal_observation" not in infos[i]
+        if dones.any():
+            break
+    assert ends > 0
+    adapter.close()
+
+
+def test_train_uses_the_native_vector_env_when_asked(tmp_path):
+    pytest.importorskip("stable_baselines3")
+    from agents.train import train
+
+    hyper = {"vec_env": "native", "randomize": {}, "residual": None, "n_envs": 2,
+             "n_steps": 32, "batch_size": 32, "n_epochs": 1, "normalize": False}  # fmt: skip
+    result = train(
+        "ppo", PLANAR, 0, timesteps=64, hyperparams=hyper, out=tmp_path, eval_freq=10**9,
+        eval_episodes=1, checkpoint_freq=10**9, progress=False,
+    )  # fmt: skip
+    assert result.timesteps >= 64
+    with pytest.raises(ValueError, match="vec_env"):
+        train("ppo", PLANAR, 0, timesteps=64, hyperparams={**hyper, "vec_env": "async"},
+              out=tmp_path, progress=False)  # fmt: skip
