@@ -57,8 +57,15 @@ CASES = [
             "episode_duration": 0.5,
         },
     ),
-    (TOWER, {"physics_dt": 0.005, "drive_time_constant": 0.1, "damping_ratio": 0.02,
-             "episode_duration": 0.5}),  # fmt: skip
+    (
+        TOWER,
+        {
+            "physics_dt": 0.005,
+            "drive_time_constant": 0.1,
+            "damping_ratio": 0.02,
+            "episode_duration": 0.5,
+        },
+    ),
 ]
 N = 3
 

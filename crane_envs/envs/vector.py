@@ -108,7 +108,7 @@ class CraneVectorEnv(VectorEnv):
         self._n_act = n_act
         self.physics: Any = self._make_physics()
         self._steps = np.zeros(n, dtype=np.int64)
-        self._time = np.zeros(n)
+        self._time: Any = np.zeros(n)
         self._last_action = np.zeros((n_act, n))
         self._ref_velocity = np.zeros((n_in, n))
         self._ref_duration = np.zeros((n_in, n))
@@ -219,7 +219,7 @@ class CraneVectorEnv(VectorEnv):
                 raise ValueError(f"options['reset_mask'] must be a bool array of shape ({n},)")
             index = np.flatnonzero(mask)
         if not self._started:
-            self._obs = np.zeros((n, *self.single_observation_space.shape), np.float32)
+            self._obs = np.zeros((n, len(self.observation_names)), np.float32)
         ids = index.tolist()
         infos = self._restart(ids, [seeds[i] for i in ids], opts or None)
         self._autoreset[index] = False
@@ -267,7 +267,7 @@ class CraneVectorEnv(VectorEnv):
         if some_reset:
             # new episodes first, so the (discarded) step below starts from a sane state
             reset_infos = self._restart(reset_ids, [None] * len(reset_ids), None)
-            reset_obs = self._obs[reset_ids].copy()
+            reset_obs: Any = self._obs[reset_ids].copy()
         # clip, the commands (the raw reference for the inputs the policy does not
         # drive) and the effort term, as CraneEnv.step
         c = np.minimum(np.maximum(a, -1.0), 1.0)
@@ -295,7 +295,7 @@ class CraneVectorEnv(VectorEnv):
         obs64 = np.empty((self.num_envs, len(cols)))
         for j, col in enumerate(cols):
             obs64[:, j] = col
-        obs = obs64.astype(np.float32)
+        obs: Any = obs64.astype(np.float32)
         amp = self._swing()
         err = self._position_error()
         dt = self.control_dt
@@ -333,7 +333,8 @@ class CraneVectorEnv(VectorEnv):
         if not np.isfinite(obs).all():  # pragma: no cover - guarded by the physics tests
             bad = np.flatnonzero(~np.isfinite(obs).all(axis=1)).tolist()
             raise RuntimeError(
-                f"non-finite observation in envs {bad}; the simulation diverged (please report this)"
+                f"non-finite observation in envs {bad}; the simulation diverged "
+                "(please report this)"
             )
         infos = self._step_infos(
             resetting if some_reset else None, reset_infos, amp, (r_swing, r_position, r_effort),
@@ -354,7 +355,7 @@ class CraneVectorEnv(VectorEnv):
         ended: _BoolArray,
         err: _FloatArray,
     ) -> dict[str, Any]:
-        """The infos of a step in ``SyncVectorEnv``'s layout (stepped envs, then resets)."""
+        """Return the infos of a step in ``SyncVectorEnv``'s layout (stepped envs, then resets)."""
         n = self.num_envs
         infos: dict[str, Any] = {}
         if resetting is None:

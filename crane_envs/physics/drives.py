@@ -381,7 +381,7 @@ class DriveBatch:
         return np.where(blocked, 0.0, command)
 
     def _advance(self, index: NDArray[np.intp] | None, dt: float) -> tuple[_Array, _Array]:
-        """:meth:`Drive.advance` of the drives ``index`` (None: all); their jumps and accelerations."""
+        """Run :meth:`Drive.advance` on drives ``index`` (None: all); return jumps, accels."""
         sel = slice(None) if index is None else index
         spec = self.spec
         jump = self.pending_jump[sel].copy()  # (a view for index None, rewritten below)

@@ -34,7 +34,8 @@ position update of the following substep). The single pendulum's space runs
 one solver iteration per substep: each body has one constraint, which one
 Gauss-Seidel pass (warm-started with the previous impulse) solves; more
 iterations change the trajectories only at the level of rounding (about
-1e-15 relative over an episode). The double pendulum keeps Chipmunk's 10. The accuracy at the default
+1e-15 relative over an episode). The double pendulum keeps Chipmunk's 10.
+The accuracy at the default
 ``physics_dt`` of 2 ms is measured in ``tests/test_planar_physics.py``
 against :mod:`crane_envs.physics.reference` and closed forms; the error is
 first order in ``physics_dt``.
@@ -64,7 +65,6 @@ from pymunk._chipmunk import ffi as _ffi
 from pymunk._chipmunk import lib as _cp
 
 from crane_envs.modal import ModalModel
-from crane_envs.physics.chipmunk import RawSpace
 from crane_envs.physics.checks import (
     LENGTH_RANGE,
     MASS_RANGE,
@@ -76,16 +76,17 @@ from crane_envs.physics.checks import (
     real,
     real_sequence,
 )
+from crane_envs.physics.chipmunk import RawSpace
 from crane_envs.physics.drives import Drive, DriveBatch, DriveSpec
 
 __all__ = [
     "GRAVITY",
-    "modal_decomposition",
-    "mode_amplitudes",
     "PlanarCraneBatch",
     "PlanarCraneConfig",
     "PlanarCraneModel",
     "double_pendulum_linearization",
+    "modal_decomposition",
+    "mode_amplitudes",
 ]
 
 GRAVITY = 9.81
@@ -111,14 +112,14 @@ SOLVER_ITERATIONS = {1: 1, 2: 10}
 # batch of a vector env (numpy arrays over the cranes) give the same result,
 # bit for bit.
 def link_rate(dx: Any, dy: Any, dvx: Any, dvy: Any) -> Any:
-    """Angular rate (rad/s) of a link of offset ``(dx, dy)`` and relative velocity ``(dvx, dvy)``."""
+    """Return a link's angular rate (rad/s) from its offset and relative velocity (m, m/s)."""
     return (dx * dvy - dy * dvx) / (dx * dx + dy * dy)
 
 
 def hoist_lengths(
     position: Any, velocity: Any, jumps: Any, accels: Any, end: Any, dt: float
 ) -> list[Any]:
-    """The cable joint's length before each substep (m), given the hoist's profile.
+    """Return the cable joint's length before each substep (m), given the hoist's profile.
 
     ``position`` and ``velocity`` are the hoist's state before the substeps,
     ``jumps`` and ``accels`` its profile, ``end`` the length the last
@@ -155,7 +156,7 @@ def pendulum_damping_force(
 def double_pendulum_damping_forces(
     hook: tuple[Any, Any, Any, Any],
     payload: tuple[Any, Any, Any, Any],
-    matrix: tuple[Any, Any, Any, Any],
+    matrix: tuple[Any, ...],
     hypot: Any,
 ) -> tuple[Any, Any, Any, Any]:
     r"""Damping forces (N) on the hook and the payload: ``(f1x, f1y, f2x, f2y)``.
@@ -488,9 +489,9 @@ class PlanarCraneModel:
     drives accelerate along x: the cable is a pin joint to the space's static
     body at the origin, and over each substep every body's force is the
     inertial force :math:`-m a_s` of the trolley's acceleration :math:`a_s`
-    (constant over a substep, exactly as the drive model has it); a velocity jump of the trolley (ideal drive, end stop)
-    shifts every body's velocity by the opposite amount. Absolute positions
-    are the trolley's position (from its drives) plus the relative ones.
+    (constant over a substep, exactly as the drive model has it); a velocity
+    jump of the trolley (ideal drive, end stop) shifts every body's velocity
+    by the opposite amount. Absolute positions are the trolley's position (from its drives) plus the relative ones.
     Damping acts on velocities relative to each link's suspension point.
 
     Parameters
@@ -931,10 +932,14 @@ class PlanarCraneBatch:
         return self._hoist.position if self._hoist is not None else self.config.cable_length
 
     def link_state(self) -> tuple[list[np.ndarray], list[np.ndarray]]:
-        """Angles (rad) and rates (rad/s) of each link, cable first (as :meth:`PlanarCraneModel.link_state`)."""
+        """Angles (rad) and rates (rad/s) of each link, cable first (as the single model's)."""
         p, v = self.space.position, self.space.velocity
         n = self.n
         angles, rates = [], []
+        sx: Any = 0.0
+        sy: Any = 0.0
+        svx: Any = 0.0
+        svy: Any = 0.0
         for link in range(self.n_links):
             rows = slice(link * n, (link + 1) * n)
             x, y, vx, vy = p[rows, 0], p[rows, 1], v[rows, 0], v[rows, 1]
@@ -972,7 +977,10 @@ class PlanarCraneBatch:
         if len(travel) == 1:
             jumps, accels = travel[0].profile(n_substeps, dt)
         else:
-            (j1, a1), (j2, a2) = travel[0].profile(n_substeps, dt), travel[1].profile(n_substeps, dt)
+            (j1, a1), (j2, a2) = (
+                travel[0].profile(n_substeps, dt),
+                travel[1].profile(n_substeps, dt),
+            )
             jumps, accels = j1 + j2, a1 + a2
         lengths: list[Any] | None = None
         hoist = self._hoist
@@ -986,8 +994,9 @@ class PlanarCraneBatch:
         vx = sp.velocity[:, 0]
         fx = sp.force[:, 0]
         distance = sp.distance[:n]
+        jumped: list[bool]
         if any(d.jumped for d in travel):
-            jumped = jumps.any(axis=1).tolist()
+            jumped = [bool(b) for b in jumps.any(axis=1)]
         else:
             jumped = [False] * n_substeps
         two = self.n_links == 2
@@ -1033,7 +1042,10 @@ class PlanarCraneBatch:
         hook = (p[:n, 0], p[:n, 1], v[:n, 0], v[:n, 1])
         payload = (p[n:, 0], p[n:, 1], v[n:, 0], v[n:, 1])
         f1x, f1y, f2x, f2y = double_pendulum_damping_forces(
-            hook, payload, matrix, _hypot  # type: ignore[arg-type]
+            hook,
+            payload,
+            matrix,
+            _hypot,
         )
         f[:n, 0] = neg_m[0] * acc + f1x
         f[:n, 1] = f1y

@@ -241,9 +241,7 @@ def tension_acceleration(
     _, _, _, _, sax, say, ln, lr, la = kin
     dz = -sqrt(ln * ln - rho2)
     dzd = (ln * lr - (dx * wx + dy * wy)) / dz
-    tm = (
-        -g * dz - (dx * sax + dy * say) + wx * wx + wy * wy + dzd * dzd - ln * la - lr * lr
-    ) / ln
+    tm = (-g * dz - (dx * sax + dy * say) + wx * wx + wy * wy + dzd * dzd - ln * la - lr * lr) / ln
     ax = -tm * dx / ln
     ay = -tm * dy / ln
     if zeta > 0.0:
@@ -734,7 +732,7 @@ class TowerCraneBatch:
 
     # ------------------------------------------------------------------ state
     def relative_state(self) -> np.ndarray:
-        """Each payload's 3-D offset and rates, shape (6, n) (:meth:`TowerCraneModel.relative_state`)."""
+        """Each payload's 3-D offset and rates, shape (6, n) (as the single model's)."""
         return self._relative
 
     def suspension(self) -> np.ndarray:
@@ -742,7 +740,7 @@ class TowerCraneBatch:
         return self._suspension
 
     def jib_frame_swing(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """Radial and tangential swing angles and rates (:meth:`TowerCraneModel.jib_frame_swing`)."""
+        """Radial and tangential swing angles and rates (as the single model's)."""
         slew = self.drives[2]
         return jib_frame(
             tuple(self._relative), slew.position, slew.velocity, np.cos, np.sin, _atan2
