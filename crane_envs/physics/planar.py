@@ -491,7 +491,8 @@ class PlanarCraneModel:
     inertial force :math:`-m a_s` of the trolley's acceleration :math:`a_s`
     (constant over a substep, exactly as the drive model has it); a velocity
     jump of the trolley (ideal drive, end stop) shifts every body's velocity
-    by the opposite amount. Absolute positions are the trolley's position (from its drives) plus the relative ones.
+    by the opposite amount. Absolute positions are the trolley's position
+    (from its drives) plus the relative ones.
     Damping acts on velocities relative to each link's suspension point.
 
     Parameters
@@ -996,7 +997,7 @@ class PlanarCraneBatch:
         distance = sp.distance[:n]
         jumped: list[bool]
         if any(d.jumped for d in travel):
-            jumped = [bool(b) for b in jumps.any(axis=1)]
+            jumped = np.asarray(jumps.any(axis=1)).tolist()
         else:
             jumped = [False] * n_substeps
         two = self.n_links == 2
