@@ -354,6 +354,8 @@ class DriveBatch:
         self.pending_jump = np.zeros(self.n)
         self.jumped = False
         """Whether the last :meth:`profile` had a nonzero jump (an ideal drive, an end stop)."""
+        # a Drive of the same spec and limits, to run the scalar model on single cranes
+        self._scalar = Drive(spec, min(max(0.0, self.lower), self.upper), self.lower, self.upper)
 
     def load(self, i: int, drive: Drive) -> None:
         """Copy the state of ``drive`` (a fresh crane's) into slot ``i``."""
@@ -417,6 +419,97 @@ class DriveBatch:
         self.pending_jump[sel] = pending
         return jump, acc
 
+    def _in_limits(self, x: _Array) -> bool:
+        """Whether every position ``x`` lies within the limits (False for a NaN)."""
+        if self._bounded:
+            return bool(self.lower <= x.min()) and bool(x.max() <= self.upper)
+        low = x.min()
+        return bool(low == low)  # not NaN (as Python's chained comparison with infinities)
+
+    def _scalar_profile(self, i: int, n: int, dt: float) -> tuple[list[float], list[float]]:
+        """Run :meth:`Drive.profile` on drive ``i`` alone (the scalar model itself)."""
+        d = self._scalar
+        d.position = float(self.position[i])
+        d.velocity = float(self.velocity[i])
+        d.command = float(self.command[i])
+        d.velocity_variation = float(self.velocity_variation[i])
+        d._pending_jump = float(self.pending_jump[i])
+        jumps, accels = d.profile(n, dt)
+        return jumps, accels
+
+    def _limited_profile(self, n: int, dt: float) -> tuple[_Array, _Array] | None:
+        """:meth:`profile` of acceleration-limited drives without lag or pending jumps.
+
+        The common case in few numpy operations: every drive ramping at the
+        full acceleration for all ``n`` substeps (or cruising at its command)
+        takes the closed form of :meth:`Drive.profile` over all drives at
+        once; the few that reach their command within the step run the
+        scalar :meth:`Drive.profile`. Returns None (nothing changed) when a
+        drive sits at an end stop or would pass one: :meth:`profile` then
+        takes its general path.
+        """
+        x0, v0, cmd = self.position, self.velocity, self.command
+        if self._bounded and not (x0.min() > self.lower and x0.max() < self.upper):
+            return None  # a command may be blocked by an end stop
+        amax = self.spec.max_acceleration
+        dv_max = amax * dt
+        if n == 1:  # Drive.profile's one-substep form (that of Drive.advance)
+            dv = cmd - v0
+            np.minimum(dv, dv_max, out=dv)
+            np.maximum(dv, -dv_max, out=dv)
+            v1 = v0 + dv
+            x = substep_position(x0, v0, v1, dt)
+            if not self._in_limits(x):
+                return None
+            change = v1 - v0
+            acc = change / dt
+            np.abs(change, out=change)
+            self.velocity_variation = self.velocity_variation + change
+            self.position, self.velocity = x, v1
+            return np.zeros((1, self.n)), acc[None, :]
+        gap = cmd - v0
+        steps = np.abs(gap)
+        steps /= dv_max  # k = int(steps) substeps at full acceleration
+        # a full-acceleration ramp over all n substeps (k >= n): a_max = +-amax, and
+        # ramp_velocity / ramp_position's acceleration terms are +-constants
+        a_max = np.copysign(amax, gap)
+        x = v0 * n
+        x += np.copysign(0.5 * amax * n * n * dt, gap)
+        x *= dt
+        x += x0
+        v1 = v0 + np.copysign(amax * n * dt, gap)
+        acc_row: Any = a_max
+        scalar: list[int] = []
+        if steps.min() < n:  # some drives cruise (v0 == cmd) or reach cmd within the step
+            flat = gap == 0.0
+            if flat.any():
+                x = np.where(flat, cruise_position(x0, cmd, n, dt), x)
+                v1 = np.where(flat, cmd, v1)
+                acc_row = np.where(flat, 0.0, a_max)
+            scalar = np.flatnonzero((steps < n) & ~flat).tolist()
+        if not self._in_limits(x):
+            if self._bounded:
+                out = (x < self.lower) | (x > self.upper)
+            else:
+                out = x != x
+            scalar = sorted(set(scalar) | set(np.flatnonzero(out).tolist()))
+        accels = np.empty((n, self.n))
+        accels[:] = acc_row
+        jumps = np.zeros((n, self.n))
+        variation = self.velocity_variation + np.abs(v1 - v0)
+        if scalar:
+            d = self._scalar
+            for i in scalar:
+                j, a = self._scalar_profile(i, n, dt)
+                x[i], v1[i], variation[i] = d.position, d.velocity, d.velocity_variation
+                self.pending_jump[i] = d._pending_jump
+                jumps[:, i] = j
+                accels[:, i] = a
+                if any(j):
+                    self.jumped = True
+        self.position, self.velocity, self.velocity_variation = x, v1, variation
+        return jumps, accels
+
     def profile(self, n: int, dt: float) -> tuple[_Array, _Array]:
         """Advance ``n`` substeps; return the jumps and accelerations, shape ``(n, self.n)`` each.
 
@@ -430,6 +523,10 @@ class DriveBatch:
         if not (self.velocity.any() or self.command.any() or self.pending_jump.any()):
             # every drive still and commanded to stay still: nothing moves (as Drive.profile)
             return jumps, np.zeros((n, self.n))
+        if spec.time_constant == 0.0 and not spec.ideal and not self.pending_jump.any():
+            fast = self._limited_profile(n, dt)
+            if fast is not None:
+                return fast
         if n > 1 and spec.time_constant == 0.0:
             x0, v0 = self.position, self.velocity
             cmd = self._effective_command(x0, self.command)
