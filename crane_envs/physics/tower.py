@@ -711,8 +711,8 @@ class TowerCraneBatch:
         self.out_of_reach = np.zeros(n, dtype=bool)
         self._has_end = np.zeros(n, dtype=bool)
         self._last_acc = np.zeros((5, n))
-        self._end = np.zeros((9, n))
-        self._last_a = np.zeros((2, n))
+        self._end: Any = np.zeros((9, n))
+        self._last_a: Any = np.zeros((2, n))
         self._relative = np.zeros((6, n))
         self._suspension = np.zeros((2, n))
 
@@ -779,31 +779,153 @@ class TowerCraneBatch:
         return ax, ay, out
 
     def step(self, n_substeps: int) -> None:
-        """Advance every crane ``n_substeps`` substeps (as :meth:`TowerCraneModel.step`)."""
+        """Advance every crane ``n_substeps`` substeps (as :meth:`TowerCraneModel.step`).
+
+        The common case (no drive jumps, every crane integrated and past its
+        first substep) takes :meth:`_smooth_substep`, with the drive
+        coordinates stacked into ``(5, n)`` arrays and no per-crane branch;
+        otherwise, from the substep where a swing would leave the cable's
+        reach on, :meth:`_general_substeps` selects each crane's branch by masks.
+        """
         dt = self.dt
         n = n_substeps
         sp = self.space
         drives = self.drives
-        d0, d1, d2, d3, d4 = drives
-        bx, bvx, by, bvy = d0.position, d0.velocity, d1.position, d1.velocity
-        ps, pw, r, rd, ln, lr = (
-            d2.position, d2.velocity, d3.position, d3.velocity, d4.position, d4.velocity
-        )  # fmt: skip
-        bx, bvx, by, bvy, ps, pw, r, rd, ln, lr = (
-            x.copy() for x in (bx, bvx, by, bvy, ps, pw, r, rd, ln, lr)
-        )
+        # the drive coordinates at the start (the profiles replace the drives' arrays)
+        q = np.array([d.position for d in drives])
+        w = np.array([d.velocity for d in drives])
         profiles = [d.profile(n, dt) for d in drives]
-        any_jump = any(d.jumped for d in drives)
         frozen = self.out_of_reach.copy()  # cranes no longer integrated
-        m = self.config.payload_mass
         p, v = sp.position, sp.velocity
         px, py, vx, vy = p[:, 0].copy(), p[:, 1].copy(), v[:, 0].copy(), v[:, 1].copy()
         last_acc = self._last_acc
         end = tuple(self._end)
         last_a = (self._last_a[0], self._last_a[1])
-        has_end = self._has_end.copy()
+        has_end = self._has_end
+        c, s = np.cos(q[2]), np.sin(q[2])
+        i = 0
+        if not any(d.jumped for d in drives) and has_end.all() and not np.count_nonzero(frozen):
+            while i < n:
+                acc = np.array([pr[1][i] for pr in profiles])
+                result = self._smooth_substep(
+                    q, w, acc, px, py, vx, vy, last_acc, end, last_a, c, s
+                )
+                if result is None:  # a swing leaves the reach: the masked path takes over
+                    break
+                q, w, px, py, vx, vy, end, last_a, c, s = result
+                last_acc = acc
+                i += 1
+        if i < n:
+            state = (
+                *q, *w, px, py, vx, vy, c, s, last_acc, end, last_a, has_end.copy(), frozen,
+            )  # fmt: skip
+            px, py, vx, vy, last_acc, end, last_a, has_end, frozen = self._general_substeps(
+                i, n, state, profiles
+            )
+        sp.mark_stepped(dt)
+        self._end = end
+        self._last_acc = np.asarray(last_acc)
+        self._last_a = last_a
+        self._has_end = has_end
+        # the relative state: from the end of the step, or from the drives once out of reach
+        sx, sy, svx, svy = end[0], end[1], end[2], end[3]
+        lnv, lrv = end[6], end[7]
+        dx, dy, wx, wy = px - sx, py - sy, vx - svx, vy - svy
+        if frozen.any():
+            d0, d1, d2, d3, d4 = drives
+            cs = frozen
+            psi, rr = d2.position, d3.position
+            om, rdd = d2.velocity, d3.velocity
+            cc, ss = np.cos(psi), np.sin(psi)
+            fsx, fsy = d0.position + rr * cc, d1.position + rr * ss
+            fsvx = d0.velocity + rdd * cc - rr * om * ss
+            fsvy = d1.velocity + rdd * ss + rr * om * cc
+            sx, sy = np.where(cs, fsx, sx), np.where(cs, fsy, sy)
+            dx, dy = np.where(cs, px - fsx, dx), np.where(cs, py - fsy, dy)
+            wx, wy = np.where(cs, vx - fsvx, wx), np.where(cs, vy - fsvy, wy)
+            lnv, lrv = np.where(cs, d4.position, lnv), np.where(cs, d4.velocity, lrv)
+            rho2 = dx * dx + dy * dy
+            dz_out = -np.sqrt(np.maximum(lnv * lnv - rho2, (lnv * _COS_MAX) ** 2))
+            # (the frozen cranes' value of this is discarded)
+            dz_in = -np.sqrt(np.maximum(lnv * lnv - dx * dx - dy * dy, 0.0))
+            dz = np.where(cs, dz_out, dz_in)
+            dzd = (lnv * lrv - (dx * wx + dy * wy)) / dz
+        else:
+            dz, dzd = relative_height(dx, dy, wx, wy, lnv, lrv, np.sqrt)
+        self._relative = np.array([dx, dy, dz, wx, wy, dzd])
+        self._suspension = np.array([sx, sy])
+
+    def _smooth_substep(
+        self, q: np.ndarray, w: np.ndarray, acc: np.ndarray, px: Any, py: Any, vx: Any, vy: Any,
+        last_acc: np.ndarray, end: tuple[Any, ...], last_a: tuple[Any, Any], c: Any, s: Any,
+    ) -> tuple[Any, ...] | None:  # fmt: skip
+        """One substep of every crane when none jumps, starts afresh or is out of reach.
+
+        ``q``, ``w`` and ``acc`` are the drive coordinates, rates and
+        accelerations, shape ``(5, n)`` in ``INPUTS`` order; the rest as in
+        :meth:`_general_substeps`. Returns the new ``(q, w, px, py, vx, vy,
+        end, last_a, c, s)``, or None (with nothing changed) if a swing would
+        leave the cable's reach.
+        """
+        dt = self.dt
+        a0x, a0y = last_a
+        changed = (acc != last_acc).any(axis=0)
+        if changed.any():
+            # same state, new drive accelerations: correct the last acceleration
+            d_bx, d_by, d_ps, d_r, d_l = acc - last_acc
+            r, ln = q[3], q[4]
+            dsax = d_bx + d_r * c - r * d_ps * s
+            dsay = d_by + d_r * s + r * d_ps * c
+            dx, dy = px - end[0], py - end[1]
+            dtm = -(dx * dsax + dy * dsay + ln * d_l) / ln
+            a0x = np.where(changed, a0x - dtm * dx / ln, a0x)
+            a0y = np.where(changed, a0y - dtm * dy / ln, a0y)
+        # advance the drives' coordinates to the end of the substep
+        q = q + (w + 0.5 * acc * dt) * dt
+        w = w + acc * dt
+        bx, by, ps, r, ln = q
+        bvx, bvy, pw, rd, lr = w
         c, s = np.cos(ps), np.sin(ps)
-        for i in range(n):
+        new_end = suspension_kinematics(bx, by, bvx, bvy, ps, pw, r, rd, ln, lr, tuple(acc), c, s)
+        half_x, half_y = 0.5 * a0x * dt, 0.5 * a0y * dt
+        hx, hy = vx + half_x, vy + half_y
+        nx, ny = px + hx * dt, py + hy * dt
+        a1x, a1y, out = self._accel(nx, ny, hx + half_x, hy + half_y, new_end)
+        if out.any():
+            return None
+        sp = self.space
+        sp.velocity[:, 0] = hx
+        sp.velocity[:, 1] = hy
+        half_m = 0.5 * self.config.payload_mass
+        np.multiply(half_m, a1x, out=sp.force[:, 0])
+        np.multiply(half_m, a1y, out=sp.force[:, 1])
+        _space_step(sp._space, dt)
+        p, v = sp.position, sp.velocity
+        px, py, vx, vy = p[:, 0].copy(), p[:, 1].copy(), v[:, 0].copy(), v[:, 1].copy()
+        return q, w, px, py, vx, vy, new_end, (a1x, a1y), c, s
+
+    def _general_substeps(
+        self, i0: int, n: int, state: tuple[Any, ...], profiles: list[tuple[Any, Any]]
+    ) -> tuple[Any, ...]:
+        """Substeps ``i0`` to ``n - 1`` with each crane's branch selected by masks.
+
+        ``state`` holds the drive coordinates and rates, the payload's
+        position and velocity, the slew angle's cosine and sine, the
+        first-same-as-last values (the last drive accelerations, the last
+        substep's end kinematics and payload acceleration) and which cranes
+        have them, and which are frozen, at the start of substep ``i0``;
+        returns ``(px, py, vx, vy, last_acc, end, last_a, has_end, frozen)``.
+        """
+        dt = self.dt
+        sp = self.space
+        m = self.config.payload_mass
+        p, v = sp.position, sp.velocity
+        (
+            bx, by, ps, r, ln, bvx, bvy, pw, rd, lr,
+            px, py, vx, vy, c, s, last_acc, end, last_a, has_end, frozen,
+        ) = state  # fmt: skip
+        any_jump = any(d.jumped for d in self.drives)
+        for i in range(i0, n):
             acc_in = tuple(pr[1][i] for pr in profiles)
             jumps = [pr[0][i] for pr in profiles]
             jumped = np.zeros(self.n, dtype=bool)
@@ -878,34 +1000,4 @@ class TowerCraneBatch:
             last_acc = np.where(live, np.array(acc_in), last_acc)
             last_a = (np.where(live, a1x, last_a[0]), np.where(live, a1y, last_a[1]))
             has_end = has_end | live
-        sp.mark_stepped(dt)
-        self._end = np.array(end)
-        self._last_acc = np.asarray(last_acc)
-        self._last_a = np.array(last_a)
-        self._has_end = has_end
-        # the relative state: from the end of the step, or from the drives once out of reach
-        sx, sy, svx, svy = end[0], end[1], end[2], end[3]
-        lnv, lrv = end[6], end[7]
-        dx, dy, wx, wy = px - sx, py - sy, vx - svx, vy - svy
-        if frozen.any():
-            cs = frozen
-            psi, rr = d2.position, d3.position
-            w, rdd = d2.velocity, d3.velocity
-            cc, ss = np.cos(psi), np.sin(psi)
-            fsx, fsy = d0.position + rr * cc, d1.position + rr * ss
-            fsvx = d0.velocity + rdd * cc - rr * w * ss
-            fsvy = d1.velocity + rdd * ss + rr * w * cc
-            sx, sy = np.where(cs, fsx, sx), np.where(cs, fsy, sy)
-            dx, dy = np.where(cs, px - fsx, dx), np.where(cs, py - fsy, dy)
-            wx, wy = np.where(cs, vx - fsvx, wx), np.where(cs, vy - fsvy, wy)
-            lnv, lrv = np.where(cs, d4.position, lnv), np.where(cs, d4.velocity, lrv)
-            rho2 = dx * dx + dy * dy
-            dz_out = -np.sqrt(np.maximum(lnv * lnv - rho2, (lnv * _COS_MAX) ** 2))
-            # (the frozen cranes' value of this is discarded)
-            dz_in = -np.sqrt(np.maximum(lnv * lnv - dx * dx - dy * dy, 0.0))
-            dz = np.where(cs, dz_out, dz_in)
-            dzd = (lnv * lrv - (dx * wx + dy * wy)) / dz
-        else:
-            dz, dzd = relative_height(dx, dy, wx, wy, lnv, lrv, np.sqrt)
-        self._relative = np.array([dx, dy, dz, wx, wy, dzd])
-        self._suspension = np.array([sx, sy])
+        return px, py, vx, vy, last_acc, end, last_a, has_end, frozen
