@@ -365,3 +365,20 @@ def test_train_uses_the_native_vector_env_when_asked(tmp_path):
     with pytest.raises(ValueError, match="vec_env"):
         train("ppo", PLANAR, 0, timesteps=64, hyperparams={**hyper, "vec_env": "async"},
               out=tmp_path, progress=False)  # fmt: skip
+
+
+@pytest.mark.parametrize("env_id", [PLANAR, TOWER])
+def test_many_cranes_follow_the_single_envs_exactly(env_id):
+    # at N = 64 the batched fast paths (every drive ramping, some cruising or
+    # reaching their command, the smooth tower substep) meet mixed cases
+    vec, ref = native(env_id, n=64), sync(env_id, n=64)
+    obs, _ = vec.reset(seed=3)
+    assert obs.tobytes() == ref.reset(seed=3)[0].tobytes()
+    rng = np.random.default_rng(3)
+    for t in range(25):
+        actions = rng.choice([-1.0, -0.3, 0.0, 0.02, 1.0], vec.action_space.shape)
+        actions = (actions * rng.uniform(0.9, 1.0, actions.shape)).astype(np.float32)
+        out, out_r = vec.step(actions), ref.step(actions)
+        assert out[0].tobytes() == out_r[0].tobytes(), t
+        assert out[1].tolist() == out_r[1].tolist(), t
+        assert_infos_equal(out[4], out_r[4], f"step {t}")

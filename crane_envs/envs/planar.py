@@ -471,7 +471,10 @@ class PlanarCraneVectorEnv(CraneVectorEnv):
         cols += angles
         cols += rates
         t0 = self._time
-        cols += [phys.cable_length, t0, np.maximum(self._reference_duration - t0, 0.0)]
+        length = phys.cable_length
+        if not isinstance(length, np.ndarray):  # a fixed cable: the same length for every crane
+            length = np.full(self.num_envs, length)
+        cols += [length, t0, np.maximum(self._reference_duration - t0, 0.0)]
         cols += list(self._last_action)
         return cols
 

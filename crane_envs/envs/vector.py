@@ -113,6 +113,8 @@ class CraneVectorEnv(VectorEnv):
         self._ref_velocity = np.zeros((n_in, n))
         self._ref_duration = np.zeros((n_in, n))
         self._ref_now = np.zeros((n_in, n))
+        self._ref_end = 0.0
+        """An upper bound of every crane's reference durations (s)."""
         self._targets = np.zeros((n_in, n))
         self._reference_duration = np.zeros(n)
         self._clipped = np.zeros(n, dtype=np.int64)
@@ -175,6 +177,7 @@ class CraneVectorEnv(VectorEnv):
         for j, r in enumerate(env._references):
             self._ref_velocity[j, i] = r.velocity
             self._ref_duration[j, i] = r.duration
+            self._ref_end = max(self._ref_end, r.duration)
         self._ref_now[:, i] = env._reference_values()
         self._targets[:, i] = env._targets
         self._reference_duration[i] = env._reference_duration
@@ -223,6 +226,7 @@ class CraneVectorEnv(VectorEnv):
         ids = index.tolist()
         infos = self._restart(ids, [seeds[i] for i in ids], opts or None)
         self._autoreset[index] = False
+        self._ref_end = float(self._ref_duration.max())
         self._started = True
         self._after_physics()
         return self._obs.copy(), infos
@@ -252,8 +256,10 @@ class CraneVectorEnv(VectorEnv):
             raise RuntimeError("call reset() before step()")
         a = self._check_actions(actions)
         resetting = self._autoreset
-        some_reset = bool(resetting.any())
-        if not np.isfinite(a).all():
+        some_reset = bool(np.count_nonzero(resetting))
+        lo, hi = float(a.min()), float(a.max())  # NaN if any action is NaN
+        in_range = lo >= -1.0 and hi <= 1.0  # the common case: nothing to clip
+        if not (in_range or (math.isfinite(lo) and math.isfinite(hi))):
             finite = np.isfinite(a).all(axis=1)
             bad = np.flatnonzero(~finite & ~resetting)
             if bad.size:
@@ -270,15 +276,23 @@ class CraneVectorEnv(VectorEnv):
             reset_obs: Any = self._obs[reset_ids].copy()
         # clip, the commands (the raw reference for the inputs the policy does not
         # drive) and the effort term, as CraneEnv.step
-        c = np.minimum(np.maximum(a, -1.0), 1.0)
-        was_clipped = (c != a).any(axis=1)
-        commands = self._ref_now.copy()
-        effort: Any = 0.0
+        was_clipped = None
+        c = a
+        if not in_range:
+            c = np.minimum(np.maximum(a, -1.0), 1.0)
+            was_clipped = (c != a).any(axis=1)
+        commands = self._ref_now  # recomputed below, after the physics step
+        effort: Any = None
+        last = self._last_action
         for j, idx in enumerate(self._act_index):
             cj = c[:, j]
-            commands[idx] = cj * self._max_speed[idx]
-            d = cj - self._last_action[j]
-            effort = effort + d * d
+            np.multiply(cj, self._max_speed[idx], out=commands[idx])
+            d = cj - last[j]
+            d *= d
+            if effort is None:
+                effort = d  # 0.0 + d * d is d * d
+            else:
+                effort += d
         phys = self.physics
         phys.set_commands(commands)
         phys.step(self.n_substeps)
@@ -288,14 +302,14 @@ class CraneVectorEnv(VectorEnv):
         self._last_action = c.T.copy()
         self._after_physics()
         # the raw reference over the coming control step (PulseReference.mean_velocity)
-        t1 = time + self.control_dt
-        overlap = np.minimum(t1, self._ref_duration) - time  # time >= 0: max(t0, 0) is t0
-        self._ref_now = np.where(overlap > 0.0, self._ref_velocity * overlap / (t1 - time), 0.0)
-        cols = self._observation_columns()
-        obs64 = np.empty((self.num_envs, len(cols)))
-        for j, col in enumerate(cols):
-            obs64[:, j] = col
-        obs: Any = obs64.astype(np.float32)
+        if float(time.min()) >= self._ref_end:  # every reference is over: no overlap
+            self._ref_now = np.zeros_like(self._ref_velocity)
+        else:
+            t1 = time + self.control_dt
+            overlap = np.minimum(t1, self._ref_duration) - time  # time >= 0: max(t0, 0) is t0
+            self._ref_now = np.where(overlap > 0.0, self._ref_velocity * overlap / (t1 - time), 0.0)
+        # one cast of every column (float64 to float32, as the single env's np.array)
+        obs: Any = np.array(self._observation_columns(), dtype=np.float32).T
         amp = self._swing()
         err = self._position_error()
         dt = self.control_dt
@@ -306,10 +320,14 @@ class CraneVectorEnv(VectorEnv):
         r_effort = -w_effort * effort
         reward = r_swing + r_position + r_effort
         terminated, reasons = self._termination()
-        truncated = ~terminated & (time >= self.episode_duration - 1e-9)
-        at_rest = (time >= self._reference_duration) & phys.drives_still()
+        truncated = time >= self.episode_duration - 1e-9
+        if np.count_nonzero(truncated) and reasons is not None:
+            truncated &= ~terminated
+        at_rest = time >= self._reference_duration
+        if np.count_nonzero(at_rest):
+            at_rest &= phys.drives_still()
         rows = steps
-        if rows.max() >= self._amps.shape[0]:  # pragma: no cover - guarded by the row count
+        if int(rows.max()) >= self._amps.shape[0]:  # pragma: no cover - by the row count
             raise RuntimeError("episode longer than its duration (please report this)")
         cranes = self._all
         self._amps[rows, cranes] = amp
@@ -317,7 +335,8 @@ class CraneVectorEnv(VectorEnv):
         modes = self._mode_swings()
         if modes is not None:
             self._modes[rows, :, cranes] = modes.T
-        self._clipped += was_clipped
+        if was_clipped is not None:
+            self._clipped += was_clipped
         extra = self._step_info()
         ended = terminated | truncated
         if some_reset:
@@ -341,7 +360,7 @@ class CraneVectorEnv(VectorEnv):
             extra, terminated, reasons, ended, err,
         )  # fmt: skip
         self._autoreset = ended.copy()
-        return obs.copy(), reward, terminated, truncated, infos
+        return obs.copy(), reward, terminated, truncated, infos  # (a C-ordered copy)
 
     def _step_infos(
         self,
