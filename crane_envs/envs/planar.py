@@ -428,7 +428,11 @@ class PlanarCraneEnv(CraneEnv):
 
 
 def swing_amplitudes(theta: np.ndarray, theta_dot: np.ndarray, length: Any, g: float) -> np.ndarray:
-    """:func:`~crane_envs.metrics.swing_amplitude_scalar` of every crane (rad), bit for bit."""
+    """:func:`~crane_envs.metrics.swing_amplitude_scalar` of every crane (rad), bit for bit.
+
+    ``theta`` (rad) and ``theta_dot`` (rad/s) have shape ``(n,)`` or ``(k, n)``
+    (k swings of each crane, one call); ``length`` (m) broadcasts against them.
+    """
     c = swing_cosine(np.cos(theta), theta_dot, length, g)
     if c.min() > -1.0 and c.max() < 1.0:  # the common case: no branch of the scalar's taken
         return map_float(math.acos, c)
@@ -454,6 +458,7 @@ class PlanarCraneVectorEnv(CraneVectorEnv):
         self._suspension_target = np.zeros(n)
         self._links: tuple[list[np.ndarray], list[np.ndarray]] = ([], [])
         self._modal_cache: list[tuple[float, ModalModel, np.ndarray] | None] = [None] * n
+        self._fixed_length = np.full(n, self.config.cable_length)  # (read only)
         return PlanarCraneBatch(self.config, n)
 
     def _load_family(self, i: int, env: Any) -> None:
@@ -473,7 +478,7 @@ class PlanarCraneVectorEnv(CraneVectorEnv):
         t0 = self._time
         length = phys.cable_length
         if not isinstance(length, np.ndarray):  # a fixed cable: the same length for every crane
-            length = np.full(self.num_envs, length)
+            length = self._fixed_length
         cols += [length, t0, np.maximum(self._reference_duration - t0, 0.0)]
         cols += list(self._last_action)
         return cols
@@ -513,7 +518,7 @@ class PlanarCraneVectorEnv(CraneVectorEnv):
         lo, hi = self.config.rail_limits
         rail = (sx < lo) | (sx > hi)  # not lo <= sx <= hi (sx is finite)
         terminated = over | rail
-        if not terminated.any():
+        if not np.count_nonzero(terminated):
             return terminated, None
         reasons: list[str | None] = [
             "swing_limit" if o else ("rail_end" if r else None)

@@ -505,12 +505,12 @@ class TowerCraneVectorEnv(CraneVectorEnv):
         self._swing_state = radial, tangential, radial_rate, tangential_rate = (
             phys.jib_frame_swing()
         )
-        ln, g = phys.drives[4].position, self.config.gravity
-        self._amplitudes = np.array(
-            [
-                swing_amplitudes(radial, radial_rate, ln, g),
-                swing_amplitudes(tangential, tangential_rate, ln, g),
-            ]
+        # both swings of every crane in one call, shape (2, n)
+        self._amplitudes = swing_amplitudes(
+            np.array([radial, tangential]),
+            np.array([radial_rate, tangential_rate]),
+            phys.drives[4].position,
+            self.config.gravity,
         )
 
     def _observation_columns(self) -> list[Any]:
@@ -544,7 +544,7 @@ class TowerCraneVectorEnv(CraneVectorEnv):
         bx, by = phys.drives[0].position, phys.drives[1].position
         outside = (bx < lo) | (bx > hi) | (by < lo) | (by > hi)
         terminated = out | outside
-        if not terminated.any():
+        if not np.count_nonzero(terminated):
             return terminated, None
         reasons: list[str | None] = [
             "swing_limit" if o else ("workspace_end" if w else None)

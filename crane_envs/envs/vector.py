@@ -123,6 +123,8 @@ class CraneVectorEnv(VectorEnv):
         self._rest = np.zeros((rows, n), dtype=bool)
         self._modes = np.zeros((rows, len(self.mode_names), n))
         self._autoreset = np.zeros(n, dtype=bool)
+        self._aligned = True
+        """Whether every crane has taken as many steps of its episode as the others."""
         self._started = False
         self._all = np.arange(n)
 
@@ -227,6 +229,7 @@ class CraneVectorEnv(VectorEnv):
         infos = self._restart(ids, [seeds[i] for i in ids], opts or None)
         self._autoreset[index] = False
         self._ref_end = float(self._ref_duration.max())
+        self._aligned = bool(self._steps.min() == self._steps.max())
         self._started = True
         self._after_physics()
         return self._obs.copy(), infos
@@ -326,15 +329,23 @@ class CraneVectorEnv(VectorEnv):
         at_rest = time >= self._reference_duration
         if np.count_nonzero(at_rest):
             at_rest &= phys.drives_still()
-        rows = steps
-        if int(rows.max()) >= self._amps.shape[0]:  # pragma: no cover - by the row count
+        # this step's row of each crane's episode history (one row for all when every
+        # crane is as far into its episode as the others: no fancy indexing)
+        first = int(steps[0])
+        aligned = self._aligned and not some_reset
+        last_row = first if aligned else int(steps.max())
+        if last_row >= self._amps.shape[0]:  # pragma: no cover - by the row count
             raise RuntimeError("episode longer than its duration (please report this)")
-        cranes = self._all
+        rows: Any = first if aligned else steps
+        cranes: Any = slice(None) if aligned else self._all
         self._amps[rows, cranes] = amp
         self._rest[rows, cranes] = at_rest
         modes = self._mode_swings()
         if modes is not None:
-            self._modes[rows, :, cranes] = modes.T
+            if aligned:
+                self._modes[first] = modes
+            else:
+                self._modes[rows, :, cranes] = modes.T
         if was_clipped is not None:
             self._clipped += was_clipped
         extra = self._step_info()
@@ -360,6 +371,8 @@ class CraneVectorEnv(VectorEnv):
             extra, terminated, reasons, ended, err,
         )  # fmt: skip
         self._autoreset = ended.copy()
+        if some_reset:
+            self._aligned = bool(steps.min() == steps.max())
         return obs.copy(), reward, terminated, truncated, infos  # (a C-ordered copy)
 
     def _step_infos(
@@ -381,7 +394,7 @@ class CraneVectorEnv(VectorEnv):
             stepped = np.ones(n, dtype=bool)
         else:
             stepped = ~resetting
-        if stepped.any():
+        if np.count_nonzero(stepped):
             masked = resetting is not None
 
             def keep(x: _FloatArray) -> _FloatArray:
@@ -399,7 +412,7 @@ class CraneVectorEnv(VectorEnv):
             for key, values in extra.items():
                 infos[key] = keep(values)
                 infos[f"_{key}"] = stepped
-            if terminated.any() or ended.any():
+            if np.count_nonzero(terminated) or np.count_nonzero(ended):
                 for i in np.flatnonzero(ended).tolist():
                     env_info: dict[str, Any] = {}
                     reason = reasons[i] if (reasons is not None and terminated[i]) else None

@@ -29,7 +29,7 @@ from numpy.typing import NDArray
 
 from crane_envs.physics.checks import ACCELERATION_RANGE, SPEED_RANGE, flag, real
 
-__all__ = ["Drive", "DriveBatch", "DriveSpec", "drive_spec"]
+__all__ = ["Drive", "DriveBatch", "DriveSpec", "all_still", "drive_spec"]
 
 
 # The formulas of the drive model, shared by :class:`Drive` (floats) and
@@ -372,6 +372,8 @@ class DriveBatch:
 
     def still(self) -> NDArray[np.bool_]:
         """Whether each drive's velocity is zero with no end-stop jump pending."""
+        if not np.count_nonzero(self.pending_jump):
+            return self.velocity == 0.0
         return (self.velocity == 0.0) & (self.pending_jump == 0.0)
 
     def _effective_command(self, position: _Array, command: _Array) -> _Array:
@@ -407,7 +409,7 @@ class DriveBatch:
         pending = np.zeros_like(v0)
         if self._bounded:
             out = (x > self.upper) | (x < self.lower)
-            if out.any():
+            if np.count_nonzero(out):
                 acc = np.where(out, 0.0, acc)
                 x = np.where(x > self.upper, self.upper, np.where(x < self.lower, self.lower, x))
                 pending = np.where(out, -v0, 0.0)
@@ -482,7 +484,7 @@ class DriveBatch:
         scalar: list[int] = []
         if steps.min() < n:  # some drives cruise (v0 == cmd) or reach cmd within the step
             flat = gap == 0.0
-            if flat.any():
+            if np.count_nonzero(flat):
                 x = np.where(flat, cruise_position(x0, cmd, n, dt), x)
                 v1 = np.where(flat, cmd, v1)
                 acc_row = np.where(flat, 0.0, a_max)
@@ -520,10 +522,14 @@ class DriveBatch:
         jumps = np.zeros((n, self.n))
         rest: NDArray[np.bool_] | None = None  # drives left to advance substep by substep
         self.jumped = False
-        if not (self.velocity.any() or self.command.any() or self.pending_jump.any()):
+        if not (
+            np.count_nonzero(self.velocity)
+            or np.count_nonzero(self.command)
+            or np.count_nonzero(self.pending_jump)
+        ):
             # every drive still and commanded to stay still: nothing moves (as Drive.profile)
             return jumps, np.zeros((n, self.n))
-        if spec.time_constant == 0.0 and not spec.ideal and not self.pending_jump.any():
+        if spec.time_constant == 0.0 and not spec.ideal and not np.count_nonzero(self.pending_jump):
             fast = self._limited_profile(n, dt)
             if fast is not None:
                 return fast
@@ -538,7 +544,7 @@ class DriveBatch:
                 else:
                     gap = cmd - v0
                     flat = gap == 0.0  # v0 == cmd
-                    any_flat = bool(flat.any())
+                    any_flat = bool(np.count_nonzero(flat))
                     # the sign of gap where it is nonzero (flat drives do not use it)
                     a_max = np.copysign(spec.max_acceleration, gap)
                     k = (np.abs(gap) / (spec.max_acceleration * dt)).astype(np.int64)
@@ -563,7 +569,7 @@ class DriveBatch:
                     ok = (self.lower <= x) & (x <= self.upper)
                 else:
                     ok = x == x  # not NaN (as Python's chained comparison with infinities)
-                if self.pending_jump.any():
+                if np.count_nonzero(self.pending_jump):
                     ok &= self.pending_jump == 0.0
             all_ok = bool(ok.all())
             if spec.ideal:
@@ -595,3 +601,16 @@ class DriveBatch:
                     jumps[i, index], accels[i, index] = j, a
             self.jumped = True
         return jumps, accels
+
+
+def all_still(drives: list[DriveBatch]) -> NDArray[np.bool_]:
+    """Whether every one of ``drives`` (of the same cranes) is still, crane by crane."""
+    if len(drives) == 1:
+        return drives[0].still()
+    if any(np.count_nonzero(d.pending_jump) for d in drives):
+        still = drives[0].still()
+        for d in drives[1:]:
+            still &= d.still()
+        return still
+    moving = np.array([d.velocity for d in drives]).any(axis=0)
+    return np.logical_not(moving)

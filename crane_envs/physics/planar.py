@@ -77,7 +77,7 @@ from crane_envs.physics.checks import (
     real_sequence,
 )
 from crane_envs.physics.chipmunk import RawSpace
-from crane_envs.physics.drives import Drive, DriveBatch, DriveSpec
+from crane_envs.physics.drives import Drive, DriveBatch, DriveSpec, all_still
 
 __all__ = [
     "GRAVITY",
@@ -831,10 +831,13 @@ def map_float(function: Any, *columns: np.ndarray) -> np.ndarray:
 
     numpy's vectorized ``arctan2``, ``arccos`` and ``hypot`` may differ from
     ``math``'s in the last bit; the batch models call this instead so that
-    every crane follows the single model bit for bit.
+    every crane follows the single model bit for bit. The columns may have
+    any shape (all the same); so has the result.
     """
-    lists = [c.tolist() for c in columns]
-    return np.fromiter(map(function, *lists), dtype=np.float64, count=len(lists[0]))
+    shape = columns[0].shape
+    lists = [c.ravel().tolist() for c in columns]
+    out = np.fromiter(map(function, *lists), dtype=np.float64, count=len(lists[0]))
+    return out.reshape(shape) if len(shape) != 1 else out
 
 
 def _hypot(x: np.ndarray, y: np.ndarray) -> np.ndarray:
@@ -955,10 +958,7 @@ class PlanarCraneBatch:
 
     def drives_still(self) -> np.ndarray:
         """Whether every drive of each crane is still."""
-        still = self.drives[0].still()
-        for d in self.drives[1:]:
-            still &= d.still()
-        return still
+        return all_still(self.drives)
 
     def effort(self) -> list[np.ndarray]:
         """Each drive's velocity variation so far (m/s), in input order."""

@@ -84,7 +84,7 @@ from crane_envs.physics.checks import (
     real_sequence,
 )
 from crane_envs.physics.chipmunk import RawSpace
-from crane_envs.physics.drives import Drive, DriveBatch, DriveSpec
+from crane_envs.physics.drives import Drive, DriveBatch, DriveSpec, all_still
 from crane_envs.physics.planar import GRAVITY, map_float
 
 __all__ = ["TowerCraneBatch", "TowerCraneConfig", "TowerCraneModel"]
@@ -213,13 +213,14 @@ def suspension_kinematics(
     and ``c, s`` the cosine and sine of the slew angle ``ps``.
     """
     a_bx, a_by, a_ps, a_r, a_l = acc_in
-    radial = a_r - r * pw * pw
+    r_pw = r * pw
+    radial = a_r - r_pw * pw
     tangential = 2.0 * rd * pw + r * a_ps
     return (
         bx + r * c,
         by + r * s,
-        bvx + rd * c - r * pw * s,
-        bvy + rd * s + r * pw * c,
+        bvx + rd * c - r_pw * s,
+        bvy + rd * s + r_pw * c,
         a_bx + radial * c - tangential * s,
         a_by + radial * s + tangential * c,
         ln,
@@ -242,8 +243,9 @@ def tension_acceleration(
     dz = -sqrt(ln * ln - rho2)
     dzd = (ln * lr - (dx * wx + dy * wy)) / dz
     tm = (-g * dz - (dx * sax + dy * say) + wx * wx + wy * wy + dzd * dzd - ln * la - lr * lr) / ln
-    ax = -tm * dx / ln
-    ay = -tm * dy / ln
+    neg_tm = -tm
+    ax = neg_tm * dx / ln
+    ay = neg_tm * dy / ln
     if zeta > 0.0:
         cd = 2.0 * zeta * sqrt(g / ln)
         ax = ax - cd * (wx - lr * dx / ln)
@@ -708,6 +710,9 @@ class TowerCraneBatch:
         m = cfg.payload_mass
         moment = pymunk.moment_for_circle(m, 0.0, 0.05)
         self.space = RawSpace([m] * n, [moment] * n, [], (0.0, 0.0), 10, np.zeros((n, 2)))
+        speeds = [[d.spec.max_speed] for d in self.drives]
+        self._max_speeds = np.array(speeds)
+        self._min_speeds = -self._max_speeds
         self.out_of_reach = np.zeros(n, dtype=bool)
         self._has_end = np.zeros(n, dtype=bool)
         self._last_acc = np.zeros((5, n))
@@ -748,10 +753,7 @@ class TowerCraneBatch:
 
     def drives_still(self) -> np.ndarray:
         """Whether every drive of each crane is still."""
-        still = self.drives[0].still()
-        for d in self.drives[1:]:
-            still &= d.still()
-        return still
+        return all_still(self.drives)
 
     def effort(self) -> list[np.ndarray]:
         """Each drive's velocity variation so far, in input order."""
@@ -759,9 +761,14 @@ class TowerCraneBatch:
 
     # -------------------------------------------------------------- dynamics
     def set_commands(self, commands: np.ndarray) -> None:
-        """Velocity commands, shape ``(5, n)`` in ``INPUTS`` order."""
-        for drive, cmd in zip(self.drives, commands, strict=True):
-            drive.set_commands(cmd)
+        """Velocity commands, shape ``(5, n)`` in ``INPUTS`` order.
+
+        Clipped to each drive's ``max_speed`` as :meth:`DriveBatch.set_commands`
+        does, all five drives in one operation.
+        """
+        clipped = np.minimum(np.maximum(commands, self._min_speeds), self._max_speeds)
+        for drive, row in zip(self.drives, clipped, strict=True):
+            drive.command = row
 
     def _accel(
         self, px: Any, py: Any, vx: Any, vy: Any, kin: tuple[Any, ...]
@@ -771,7 +778,7 @@ class TowerCraneBatch:
         dx, dy, wx, wy = px - sx, py - sy, vx - svx, vy - svy
         rho2 = dx * dx + dy * dy
         out = rho2 >= (ln * _SIN_MAX) ** 2
-        if out.any():
+        if np.count_nonzero(out):
             rho2 = np.where(out, 0.0, rho2)
         ax, ay = tension_acceleration(
             dx, dy, wx, wy, rho2, kin, self.config.damping_ratio, self._g, np.sqrt
@@ -831,7 +838,7 @@ class TowerCraneBatch:
         sx, sy, svx, svy = end[0], end[1], end[2], end[3]
         lnv, lrv = end[6], end[7]
         dx, dy, wx, wy = px - sx, py - sy, vx - svx, vy - svy
-        if frozen.any():
+        if np.count_nonzero(frozen):
             d0, d1, d2, d3, d4 = drives
             cs = frozen
             psi, rr = d2.position, d3.position
@@ -870,7 +877,7 @@ class TowerCraneBatch:
         dt = self.dt
         a0x, a0y = last_a
         changed = (acc != last_acc).any(axis=0)
-        if changed.any():
+        if np.count_nonzero(changed):
             # same state, new drive accelerations: correct the last acceleration
             d_bx, d_by, d_ps, d_r, d_l = acc - last_acc
             r, ln = q[3], q[4]
@@ -891,7 +898,7 @@ class TowerCraneBatch:
         hx, hy = vx + half_x, vy + half_y
         nx, ny = px + hx * dt, py + hy * dt
         a1x, a1y, out = self._accel(nx, ny, hx + half_x, hy + half_y, new_end)
-        if out.any():
+        if np.count_nonzero(out):
             return None
         sp = self.space
         sp.velocity[:, 0] = hx
@@ -932,7 +939,7 @@ class TowerCraneBatch:
             if any_jump:
                 for j in jumps:
                     jumped |= j != 0.0
-            if jumped.any():
+            if np.count_nonzero(jumped):
                 j0, j1, j2, j3, j4 = jumps
                 svx0 = bvx + rd * c - r * pw * s
                 svy0 = bvy + rd * s + r * pw * c
@@ -952,12 +959,12 @@ class TowerCraneBatch:
             changed &= ~fresh
             a0x, a0y = last_a
             out = np.zeros(self.n, dtype=bool)
-            if fresh.any():
+            if np.count_nonzero(fresh):
                 kin = suspension_kinematics(bx, by, bvx, bvy, ps, pw, r, rd, ln, lr, acc_in, c, s)
                 fx, fy, out0 = self._accel(px, py, vx, vy, kin)
                 a0x, a0y = np.where(fresh, fx, a0x), np.where(fresh, fy, a0y)
                 out |= fresh & out0
-            if changed.any():
+            if np.count_nonzero(changed):
                 # same state, new drive accelerations: correct the last acceleration
                 d_bx, d_by, d_ps, d_r, d_l = (a - b for a, b in zip(acc_in, last_acc, strict=True))
                 dsax = d_bx + d_r * c - r * d_ps * s
@@ -985,14 +992,14 @@ class TowerCraneBatch:
             newly = out & ~frozen
             frozen |= out
             live = ~frozen
-            if newly.any():
+            if np.count_nonzero(newly):
                 self.out_of_reach |= newly
             keep_p, keep_v = p[frozen].copy(), v[frozen].copy()
             v[:, 0], v[:, 1] = hx, hy
             sp.force[:, 0] = 0.5 * m * a1x
             sp.force[:, 1] = 0.5 * m * a1y
             _space_step(sp._space, dt)
-            if frozen.any():  # the single model stops integrating them
+            if np.count_nonzero(frozen):  # the single model stops integrating them
                 p[frozen], v[frozen] = keep_p, keep_v
                 sp.force[frozen] = 0.0
             px, py, vx, vy = p[:, 0].copy(), p[:, 1].copy(), v[:, 0].copy(), v[:, 1].copy()
