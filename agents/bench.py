@@ -1,15 +1,25 @@
 """PPO training throughput: the native vector env (SB3 adapter) against ``DummyVecEnv``.
 
 Run ``python -m agents.bench`` (the ``train`` extra; ``--help`` for the
-options). For each env and each N it trains stable-baselines3's PPO with the
-``default`` hyperparameters of ``agents/hyperparams/ppo.yml`` (``n_steps``,
-``batch_size``, ``n_epochs``, network; one torch thread) for the same number
-of env steps twice, once on ``DummyVecEnv`` of N single envs (each with
-``Monitor``, as ``agents.train`` builds them) and once on the native vector
-env of N cranes through :mod:`agents.vec_env` (with ``VecMonitor``),
-alternating over the rounds in one process, and prints a markdown table of
-env steps per second of ``model.learn`` (collection and updates together)
-and the median ratio.
+options). For each env and each N it trains stable-baselines3's PPO as
+``agents.train`` would, with the env's own block of
+``agents/hyperparams/ppo.yml`` over its ``default`` block (``env_kwargs``,
+``n_steps``, ``batch_size``, ``n_epochs``, ``gamma``, learning rate, network,
+``VecNormalize`` when ``normalize`` is set; ``n_envs`` is the N measured;
+one torch thread), for the same number of env steps twice: once on
+``DummyVecEnv`` of N single envs (each with ``Monitor``, as ``agents.train``
+builds them) and once on the native vector env of N cranes through
+:mod:`agents.vec_env` (with ``VecMonitor``), alternating over the rounds in
+one process. Both sides get the same hyperparameters. The native vector env
+steps the registered env as it is, so both sides train without the
+config's ``randomize`` and ``residual`` blocks (the overrides
+``randomize={} residual=null``, as ``agents.train`` requires for
+``vec_env: native``); ``--hyperparams k=v`` overrides more keys for both,
+and ``--minibatches K`` sets ``batch_size`` to a K-th of each rollout (a
+throughput configuration for many envs: CleanRL's vectorized PPO uses 4
+minibatches and 4 epochs, ``--minibatches 4 --hyperparams n_epochs=4``).
+It prints a markdown table of env steps per second of ``model.learn``
+(collection and updates together) and the median ratio over the rounds.
 """
 
 from __future__ import annotations
@@ -17,44 +27,83 @@ from __future__ import annotations
 import argparse
 import statistics
 import time
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import Any
 
-__all__ = ["main", "ppo_steps_per_second"]
+__all__ = ["BENCH_OVERRIDES", "bench_config", "main", "ppo_steps_per_second"]
+
+BENCH_OVERRIDES: dict[str, Any] = {"randomize": {}, "residual": None}
+"""Overrides of every benchmark config: the native vector env takes neither block."""
+
+
+def bench_config(
+    env_id: str,
+    n_envs: int,
+    overrides: Mapping[str, Any] | None = None,
+    minibatches: int | None = None,
+) -> dict[str, Any]:
+    """PPO config of ``env_id`` as ``agents.train`` resolves it, for ``n_envs`` envs.
+
+    The env's block of ``agents/hyperparams/ppo.yml`` over ``default``, then
+    :data:`BENCH_OVERRIDES`, then ``overrides``. ``minibatches`` (an int
+    >= 1, or None for the config's ``batch_size``) splits each rollout of
+    ``n_envs * n_steps`` env steps into that many minibatches.
+    """
+    from agents.train import load_config
+
+    config = load_config(
+        "ppo", env_id, {**BENCH_OVERRIDES, **(overrides or {}), "n_envs": int(n_envs)}
+    )
+    if minibatches is not None:
+        if isinstance(minibatches, bool) or not isinstance(minibatches, int) or minibatches < 1:
+            raise ValueError(f"minibatches must be an integer >= 1, got {minibatches!r}")
+        config["batch_size"] = max(1, int(n_envs) * int(config["n_steps"]) // minibatches)
+    return config
 
 
 def ppo_steps_per_second(
-    env_id: str, n_envs: int, kind: str, rollouts: int, seed: int = 0
+    env_id: str,
+    n_envs: int,
+    kind: str,
+    rollouts: int,
+    seed: int = 0,
+    overrides: Mapping[str, Any] | None = None,
+    minibatches: int | None = None,
 ) -> float:
     """Env steps per second of PPO's ``learn`` over ``rollouts`` rollouts of ``n_envs`` envs.
 
-    ``kind`` is ``"dummy"`` or ``"native"``.
+    ``kind`` is ``"dummy"`` or ``"native"``; the config is :func:`bench_config`'s.
     """
+    if kind not in ("dummy", "native"):
+        raise ValueError(f"kind must be 'dummy' or 'native', got {kind!r}")
     from stable_baselines3 import PPO
     from stable_baselines3.common.env_util import make_vec_env
     from stable_baselines3.common.monitor import Monitor
-    from stable_baselines3.common.vec_env import VecMonitor
+    from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
 
-    from agents.train import _require_train_extra, load_config, make_env
+    from agents.train import RUN_KEYS, _env_kwargs, _require_train_extra, make_env
     from agents.vec_env import make_native_vec_env
 
     _, torch = _require_train_extra()
     torch.set_num_threads(1)
-    config = load_config("ppo", "bench", {})
-    algo_kwargs = {
-        k: config[k]
-        for k in ("n_steps", "batch_size", "n_epochs", "gamma", "gae_lambda", "learning_rate")
-    }
-    algo_kwargs["policy_kwargs"] = dict(config["policy_kwargs"])
+    config = bench_config(env_id, n_envs, overrides, minibatches)
+    env_kwargs = dict(config.get("env_kwargs") or {})
     vec: Any
     if kind == "native":
-        vec = VecMonitor(make_native_vec_env(env_id, n_envs, seed))
+        vec = VecMonitor(make_native_vec_env(env_id, n_envs, seed, **_env_kwargs(env_kwargs)))
     else:
         vec = make_vec_env(
-            lambda: make_env(env_id, {}, {}), n_envs=n_envs, seed=seed, wrapper_class=Monitor
+            lambda: make_env(env_id, env_kwargs, {}),
+            n_envs=n_envs,
+            seed=seed,
+            wrapper_class=Monitor,
         )
-    model = PPO("MlpPolicy", vec, seed=seed, verbose=0, device="cpu", **algo_kwargs)
-    steps = rollouts * n_envs * algo_kwargs["n_steps"]
+    if config.get("normalize", False):
+        vec = VecNormalize(vec, gamma=float(config.get("gamma", 0.99)))
+    algo_kwargs = {k: v for k, v in config.items() if k not in RUN_KEYS}
+    policy = algo_kwargs.pop("policy", "MlpPolicy")
+    model = PPO(policy, vec, seed=seed, verbose=0, device="cpu", **algo_kwargs)
+    steps = rollouts * n_envs * int(config["n_steps"])
     t0 = time.perf_counter()
     model.learn(total_timesteps=steps)
     elapsed = time.perf_counter() - t0
@@ -64,6 +113,8 @@ def ppo_steps_per_second(
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Command-line entry point; prints the markdown table."""
+    from agents.train import parse_pairs
+
     parser = argparse.ArgumentParser(
         prog="python -m agents.bench", description=__doc__.splitlines()[0]
     )
@@ -73,28 +124,50 @@ def main(argv: Sequence[str] | None = None) -> int:
         default=["crane_envs/PlanarCrane-v0", "crane_envs/TowerCrane-v0"],
         metavar="ID",
     )
-    parser.add_argument("--sizes", nargs="*", type=int, default=[16], help="numbers of envs N")
-    parser.add_argument("--rollouts", type=int, default=2, help="PPO rollouts per timing")
+    parser.add_argument("--sizes", nargs="*", type=int, default=[64], help="numbers of envs N")
+    parser.add_argument("--rollouts", type=int, default=1, help="PPO rollouts per timing")
     parser.add_argument("--rounds", type=int, default=2, help="alternating timing rounds")
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument(
+        "--hyperparams",
+        nargs="*",
+        default=[],
+        metavar="KEY=VALUE",
+        help="config overrides for both sides (YAML values)",
+    )
+    parser.add_argument(
+        "--minibatches",
+        type=int,
+        default=None,
+        help="split each rollout into this many minibatches (default: the config's batch_size)",
+    )
     args = parser.parse_args(argv)
+    overrides = parse_pairs(args.hyperparams, "--hyperparams")
     started = time.perf_counter()
     lines = [
-        "| env | N | DummyVecEnv (steps/s) | native + adapter (steps/s) | ratio |",
-        "|---|---|---|---|---|",
+        "| env | N | n_steps | batch_size | n_epochs | DummyVecEnv (steps/s) "
+        "| native + adapter (steps/s) | ratio |",
+        "|---|---|---|---|---|---|---|---|",
     ]
     for env_id in args.envs:
         for n in args.sizes:
+            cfg = bench_config(env_id, n, overrides, args.minibatches)
             dummy, native, ratios = [], [], []
             for r in range(args.rounds):
-                d = ppo_steps_per_second(env_id, n, "dummy", args.rollouts, args.seed + r)
-                v = ppo_steps_per_second(env_id, n, "native", args.rollouts, args.seed + r)
+                seed = args.seed + r
+                d, v = (
+                    ppo_steps_per_second(
+                        env_id, n, kind, args.rollouts, seed, overrides, args.minibatches
+                    )
+                    for kind in ("dummy", "native")
+                )
                 dummy.append(d)
                 native.append(v)
                 ratios.append(v / d)
             lines.append(
-                f"| {env_id.split('/')[-1]} | {n} | {statistics.median(dummy):,.0f} | "
-                f"{statistics.median(native):,.0f} | {statistics.median(ratios):.2f}x |"
+                f"| {env_id.split('/')[-1]} | {n} | {cfg['n_steps']} | {cfg['batch_size']} "
+                f"| {cfg['n_epochs']} | {statistics.median(dummy):,.0f} "
+                f"| {statistics.median(native):,.0f} | {statistics.median(ratios):.2f}x |"
             )
     lines += ["", f"Run time {time.perf_counter() - started:.0f} s."]
     print("\n".join(lines))

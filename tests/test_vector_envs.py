@@ -382,3 +382,24 @@ def test_many_cranes_follow_the_single_envs_exactly(env_id):
         assert out[0].tobytes() == out_r[0].tobytes(), t
         assert out[1].tolist() == out_r[1].tolist(), t
         assert_infos_equal(out[4], out_r[4], f"step {t}")
+
+
+def test_ppo_bench_trains_with_the_envs_own_config_on_both_sides():
+    pytest.importorskip("stable_baselines3")
+    from agents.bench import bench_config, ppo_steps_per_second
+    from agents.train import load_config
+
+    cfg = bench_config(TOWER, 64)
+    own = load_config("ppo", TOWER)
+    # the env's block (not only `default`), for the N measured, without the two
+    # blocks the native vector env cannot take
+    assert cfg["env_kwargs"] == own["env_kwargs"] == {"actuated": ["slew"]}
+    assert (cfg["n_steps"], cfg["gamma"], cfg["learning_rate"]) == (1024, 0.99, 0.0001)
+    assert cfg["n_envs"] == 64 and cfg["randomize"] == {} and cfg["residual"] is None
+    assert bench_config(TOWER, 8, {"n_steps": 16})["n_steps"] == 16
+    with pytest.raises(ValueError, match="kind"):
+        ppo_steps_per_second(TOWER, 2, "async", 1)
+    # a K-th of each rollout per minibatch, checked
+    assert bench_config(TOWER, 64, minibatches=4)["batch_size"] == 64 * 1024 // 4
+    with pytest.raises(ValueError, match="minibatches"):
+        bench_config(TOWER, 64, minibatches=0)
