@@ -403,3 +403,23 @@ def test_ppo_bench_trains_with_the_envs_own_config_on_both_sides():
     assert bench_config(TOWER, 64, minibatches=4)["batch_size"] == 64 * 1024 // 4
     with pytest.raises(ValueError, match="minibatches"):
         bench_config(TOWER, 64, minibatches=0)
+
+
+@pytest.mark.parametrize(
+    "env_id, kwargs",
+    [
+        (PLANAR, {"move_distance": (0.0, 0.0)}),
+        (TOWER, {"ideal_drive": True, "base_distance": (0.0, 0.0)}),
+        (TOWER, {"base_distance": (0.0, 0.0), "slew_angle": -0.0}),
+    ],
+)
+def test_negative_zero_actions_on_still_cranes_match_the_single_envs(env_id, kwargs):
+    # a still crane commanded -0.0 (beside a moving one): the planar model profiles
+    # its drive (the velocity takes the command's sign), the tower model skips it
+    vec, ref = native(env_id, n=2, **kwargs), sync(env_id, n=2, **kwargs)
+    vec.reset(seed=0)
+    ref.reset(seed=0)
+    for actions in ([[-0.0], [-0.0]], [[-0.0], [0.5]], [[0.0], [-0.0]]):
+        a = np.array(actions, np.float32)
+        for _ in range(2):
+            assert vec.step(a)[0].tobytes() == ref.step(a)[0].tobytes()

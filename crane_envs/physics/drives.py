@@ -331,6 +331,12 @@ class DriveBatch:
         Number of drives.
     lower, upper : float
         Position limits (m or rad), shared.
+    skip_still : bool
+        Whether the model these drives belong to skips :meth:`Drive.profile`
+        for a drive that is still and commanded to stay still (as
+        :class:`~crane_envs.physics.tower.TowerCraneModel` does; the planar
+        model profiles every drive, which turns a -0.0 velocity or command
+        into the command's sign and a -0.0 position into +0.0).
 
     Attributes
     ----------
@@ -340,9 +346,15 @@ class DriveBatch:
     """
 
     def __init__(
-        self, spec: DriveSpec, n: int, lower: float = -math.inf, upper: float = math.inf
+        self,
+        spec: DriveSpec,
+        n: int,
+        lower: float = -math.inf,
+        upper: float = math.inf,
+        skip_still: bool = False,
     ) -> None:
         self.spec = spec
+        self.skip_still = bool(skip_still)
         self.n = int(n)
         self.lower = float(lower)
         self.upper = float(upper)
@@ -515,20 +527,46 @@ class DriveBatch:
     def profile(self, n: int, dt: float) -> tuple[_Array, _Array]:
         """Advance ``n`` substeps; return the jumps and accelerations, shape ``(n, self.n)`` each.
 
-        Crane by crane the same as :meth:`Drive.profile`. :attr:`jumped` tells
-        whether any jump is nonzero.
+        Crane by crane the same as :meth:`Drive.profile` (or, with
+        ``skip_still``, nothing for a drive still and commanded still).
+        :attr:`jumped` tells whether any jump is nonzero.
         """
+        still = (
+            np.count_nonzero(self.velocity)
+            or np.count_nonzero(self.command)
+            or np.count_nonzero(self.pending_jump)
+        ) == 0
+        if not self.skip_still or still:
+            return self._profile(n, dt, still)
+        # the model skips its still drives: they keep their state (its signed zeros too)
+        idle = (self.velocity == 0.0) & (self.command == 0.0) & (self.pending_jump == 0.0)
+        if not np.count_nonzero(idle):
+            return self._profile(n, dt, still)
+        kept = (self.position.copy(), self.velocity.copy(), self.velocity_variation.copy())
+        jumps, accels = self._profile(n, dt, still)
+        self.position = np.where(idle, kept[0], self.position)
+        self.velocity = np.where(idle, kept[1], self.velocity)
+        self.velocity_variation = np.where(idle, kept[2], self.velocity_variation)
+        self.pending_jump[idle] = 0.0
+        jumps[:, idle] = 0.0
+        accels[:, idle] = 0.0
+        return jumps, accels
+
+    def _profile(self, n: int, dt: float, still: bool) -> tuple[_Array, _Array]:
+        """:meth:`profile` of every drive (``still``: every one still, commanded still)."""
         spec = self.spec
         jumps = np.zeros((n, self.n))
         rest: NDArray[np.bool_] | None = None  # drives left to advance substep by substep
         self.jumped = False
-        if not (
-            np.count_nonzero(self.velocity)
-            or np.count_nonzero(self.command)
-            or np.count_nonzero(self.pending_jump)
-        ):
-            # every drive still and commanded to stay still: nothing moves (as Drive.profile)
-            return jumps, np.zeros((n, self.n))
+        if still:
+            # every drive still and commanded to stay still: nothing moves
+            if self.skip_still:
+                return jumps, np.zeros((n, self.n))
+            if not np.count_nonzero(np.signbit(self.velocity) | np.signbit(self.command)):
+                # every velocity and command +0.0: Drive.profile only adds +0.0 to
+                # the position (which makes a -0.0 one +0.0)
+                self.position = self.position + 0.0
+                return jumps, np.zeros((n, self.n))
         if spec.time_constant == 0.0 and not spec.ideal and not np.count_nonzero(self.pending_jump):
             fast = self._limited_profile(n, dt)
             if fast is not None:

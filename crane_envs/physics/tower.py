@@ -701,11 +701,12 @@ class TowerCraneBatch:
         self.dt = cfg.physics_dt
         self._g = cfg.gravity
         self.drives = [
-            DriveBatch(cfg.base, n),
-            DriveBatch(cfg.base, n),
-            DriveBatch(cfg.slew, n),
-            DriveBatch(cfg.trolley, n, *cfg.radius_limits),
-            DriveBatch(cfg.hoist, n, *cfg.cable_length_limits),
+            # (TowerCraneModel.step skips the profile of a still drive commanded still)
+            DriveBatch(cfg.base, n, skip_still=True),
+            DriveBatch(cfg.base, n, skip_still=True),
+            DriveBatch(cfg.slew, n, skip_still=True),
+            DriveBatch(cfg.trolley, n, *cfg.radius_limits, skip_still=True),
+            DriveBatch(cfg.hoist, n, *cfg.cable_length_limits, skip_still=True),
         ]
         m = cfg.payload_mass
         moment = pymunk.moment_for_circle(m, 0.0, 0.05)
