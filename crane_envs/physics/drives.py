@@ -24,9 +24,46 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
+import numpy as np
+from numpy.typing import NDArray
+
 from crane_envs.physics.checks import ACCELERATION_RANGE, SPEED_RANGE, flag, real
 
-__all__ = ["Drive", "DriveSpec", "drive_spec"]
+__all__ = ["Drive", "DriveBatch", "DriveSpec", "all_still", "drive_spec"]
+
+
+# The formulas of the drive model, shared by :class:`Drive` (floats) and
+# :class:`DriveBatch` (numpy arrays over many cranes): arithmetic only, so both
+# give the same result bit for bit.
+def lag_fraction(dt: float, time_constant: float) -> float:
+    """Fraction of the gap to the command a lagged drive closes in one substep of ``dt`` s."""
+    return 1.0 - math.exp(-dt / time_constant)
+
+
+def substep_position(x: Any, v0: Any, v1: Any, dt: float) -> Any:
+    """Position (m or rad) after a substep of constant acceleration from ``v0`` to ``v1``."""
+    return x + 0.5 * (v0 + v1) * dt
+
+
+def ramp_position(x: Any, v0: Any, a: Any, n: int, dt: float) -> Any:
+    """Position after ``n`` substeps at constant acceleration ``a`` from velocity ``v0``."""
+    return x + (v0 * n + 0.5 * a * n * n * dt) * dt
+
+
+def cruise_position(x: Any, cmd: Any, n: int, dt: float) -> Any:
+    """Position after ``n`` substeps at the constant velocity ``cmd``."""
+    return x + cmd * n * dt
+
+
+def ramp_velocity(v0: Any, a: Any, k: Any, dt: float) -> Any:
+    """Velocity after ``k`` substeps at constant acceleration ``a`` from ``v0``."""
+    return v0 + a * k * dt
+
+
+def ramp_cruise_position(x: Any, v0: Any, a: Any, k: Any, n: int, cmd: Any, dt: float) -> Any:
+    """Position after ``k`` substeps at ``a``, one reaching ``cmd``, the rest at ``cmd``."""
+    v_k = ramp_velocity(v0, a, k, dt)
+    return x + (v0 + 0.5 * a * k * dt) * k * dt + 0.5 * (v_k + cmd) * dt + cmd * (n - k - 1) * dt
 
 
 @dataclass(frozen=True)
@@ -178,14 +215,14 @@ class Drive:
         else:
             target = cmd
             if spec.time_constant > 0.0:
-                target = v0 + (cmd - v0) * (1.0 - math.exp(-dt / spec.time_constant))
+                target = v0 + (cmd - v0) * lag_fraction(dt, spec.time_constant)
                 # the exponential approach never ends; snap once within 1e-6 of max_speed
                 if abs(target - cmd) < 1e-6 * spec.max_speed:
                     target = cmd
             dv_max = spec.max_acceleration * dt
             v1 = v0 + min(max(target - v0, -dv_max), dv_max)
         acc = (v1 - v0) / dt
-        x = self.position + 0.5 * (v0 + v1) * dt
+        x = substep_position(self.position, v0, v1, dt)
         self.velocity_variation += abs(jump) + abs(v1 - v0)
         if x > self.upper or x < self.lower:
             # end stop: the drive moves on at v0 for this substep, lands on the
@@ -215,7 +252,7 @@ class Drive:
             if (x0 >= self.upper and cmd > 0.0) or (x0 <= self.lower and cmd < 0.0):
                 cmd = 0.0
             if spec.ideal:
-                x = x0 + cmd * dt
+                x = cruise_position(x0, cmd, 1, dt)
                 if self.lower <= x <= self.upper:
                     self.velocity_variation += abs(cmd - v0)
                     self.position, self.velocity, self.acceleration = x, cmd, 0.0
@@ -228,7 +265,7 @@ class Drive:
                 elif dv < -dv_max:
                     dv = -dv_max
                 v1 = v0 + dv
-                x = x0 + 0.5 * (v0 + v1) * dt
+                x = substep_position(x0, v0, v1, dt)
                 if self.lower <= x <= self.upper:
                     acc = (v1 - v0) / dt
                     self.velocity_variation += abs(v1 - v0)
@@ -243,7 +280,7 @@ class Drive:
             if spec.ideal or v0 == cmd:
                 jumps[0] = cmd - v0
                 accels = [0.0] * n
-                x = self.position + cmd * n * dt
+                x = cruise_position(self.position, cmd, n, dt)
                 v1 = cmd
             else:
                 dv_max = spec.max_acceleration * dt
@@ -252,18 +289,12 @@ class Drive:
                 k = int(abs(gap) / dv_max)
                 if k >= n:
                     accels = [a_max] * n
-                    v1 = v0 + a_max * n * dt
-                    x = self.position + (v0 * n + 0.5 * a_max * n * n * dt) * dt
+                    v1 = ramp_velocity(v0, a_max, n, dt)
+                    x = ramp_position(self.position, v0, a_max, n, dt)
                 else:
                     partial = (gap - a_max * k * dt) / dt
                     accels = [a_max] * k + [partial] + [0.0] * (n - k - 1)
-                    v_k = v0 + a_max * k * dt
-                    x = (
-                        self.position
-                        + (v0 + 0.5 * a_max * k * dt) * k * dt
-                        + 0.5 * (v_k + cmd) * dt
-                        + cmd * (n - k - 1) * dt
-                    )
+                    x = ramp_cruise_position(self.position, v0, a_max, k, n, cmd, dt)
                     v1 = cmd
             if self.lower <= x <= self.upper:
                 self.velocity_variation += abs(v1 - v0)
@@ -278,3 +309,346 @@ class Drive:
     def is_still(self) -> bool:
         """True when the drive's velocity is zero (and no end-stop jump is pending)."""
         return self.velocity == 0.0 and self._pending_jump == 0.0
+
+
+_Array = NDArray[np.float64]
+
+
+class DriveBatch:
+    """``n`` drives of one spec (one per crane of a vector env), their state as arrays.
+
+    Follows :class:`Drive` exactly, crane by crane: :meth:`profile` takes the
+    same closed form where :meth:`Drive.profile` does and the substep-by-substep
+    :meth:`Drive.advance` elsewhere, with the same formulas (the module's
+    shared functions), so each crane's drive moves bit for bit as a
+    :class:`Drive` would.
+
+    Parameters
+    ----------
+    spec : DriveSpec
+        The drives' limits (shared).
+    n : int
+        Number of drives.
+    lower, upper : float
+        Position limits (m or rad), shared.
+    skip_still : bool
+        Whether the model these drives belong to skips :meth:`Drive.profile`
+        for a drive that is still and commanded to stay still (as
+        :class:`~crane_envs.physics.tower.TowerCraneModel` does; the planar
+        model profiles every drive, which turns a -0.0 velocity or command
+        into the command's sign and a -0.0 position into +0.0).
+
+    Attributes
+    ----------
+    position, velocity, command, velocity_variation, pending_jump : ndarray, shape (n,)
+        As the :class:`Drive` attributes of the same names (``pending_jump``:
+        ``Drive._pending_jump``).
+    """
+
+    def __init__(
+        self,
+        spec: DriveSpec,
+        n: int,
+        lower: float = -math.inf,
+        upper: float = math.inf,
+        skip_still: bool = False,
+    ) -> None:
+        self.spec = spec
+        self.skip_still = bool(skip_still)
+        self.n = int(n)
+        self.lower = float(lower)
+        self.upper = float(upper)
+        self._bounded = math.isfinite(self.lower) or math.isfinite(self.upper)
+        self.position = np.zeros(self.n)
+        self.velocity = np.zeros(self.n)
+        self.command = np.zeros(self.n)
+        self.velocity_variation = np.zeros(self.n)
+        self.pending_jump = np.zeros(self.n)
+        self.jumped = False
+        """Whether the last :meth:`profile` had a nonzero jump (an ideal drive, an end stop)."""
+        # a Drive of the same spec and limits, to run the scalar model on single cranes
+        self._scalar = Drive(spec, min(max(0.0, self.lower), self.upper), self.lower, self.upper)
+
+    def load(self, i: int, drive: Drive) -> None:
+        """Copy the state of ``drive`` (a fresh crane's) into slot ``i``."""
+        self.position[i] = drive.position
+        self.velocity[i] = drive.velocity
+        self.command[i] = drive.command
+        self.velocity_variation[i] = drive.velocity_variation
+        self.pending_jump[i] = drive._pending_jump
+
+    def set_commands(self, velocity: _Array) -> None:
+        """Set the velocity commands (m/s or rad/s), clipped to ``max_speed``."""
+        vmax = self.spec.max_speed
+        np.minimum(np.maximum(velocity, -vmax), vmax, out=self.command)
+
+    def still(self) -> NDArray[np.bool_]:
+        """Whether each drive's velocity is zero with no end-stop jump pending."""
+        if not np.count_nonzero(self.pending_jump):
+            return self.velocity == 0.0
+        return (self.velocity == 0.0) & (self.pending_jump == 0.0)
+
+    def _effective_command(self, position: _Array, command: _Array) -> _Array:
+        if not self._bounded:
+            return command
+        blocked = ((position >= self.upper) & (command > 0.0)) | (
+            (position <= self.lower) & (command < 0.0)
+        )
+        return np.where(blocked, 0.0, command)
+
+    def _advance(self, index: NDArray[np.intp] | None, dt: float) -> tuple[_Array, _Array]:
+        """Run :meth:`Drive.advance` on drives ``index`` (None: all); return jumps, accels."""
+        sel = slice(None) if index is None else index
+        spec = self.spec
+        jump = self.pending_jump[sel].copy()  # (a view for index None, rewritten below)
+        v0 = self.velocity[sel] + jump
+        position = self.position[sel]
+        cmd = self._effective_command(position, self.command[sel])
+        if spec.ideal:
+            jump = jump + (cmd - v0)
+            v0 = v1 = cmd
+        else:
+            target = cmd
+            if spec.time_constant > 0.0:
+                target = v0 + (cmd - v0) * lag_fraction(dt, spec.time_constant)
+                target = np.where(np.abs(target - cmd) < 1e-6 * spec.max_speed, cmd, target)
+            dv_max = spec.max_acceleration * dt
+            v1 = v0 + np.minimum(np.maximum(target - v0, -dv_max), dv_max)
+        acc = (v1 - v0) / dt
+        x = substep_position(position, v0, v1, dt)
+        dv = np.abs(v1 - v0)
+        variation = self.velocity_variation[sel] + (np.abs(jump) + dv)
+        pending = np.zeros_like(v0)
+        if self._bounded:
+            out = (x > self.upper) | (x < self.lower)
+            if np.count_nonzero(out):
+                acc = np.where(out, 0.0, acc)
+                x = np.where(x > self.upper, self.upper, np.where(x < self.lower, self.lower, x))
+                pending = np.where(out, -v0, 0.0)
+                variation = np.where(out, variation - dv, variation)
+                v1 = np.where(out, v0, v1)
+        self.position[sel] = x
+        self.velocity[sel] = v1
+        self.velocity_variation[sel] = variation
+        self.pending_jump[sel] = pending
+        return jump, acc
+
+    def _in_limits(self, x: _Array) -> bool:
+        """Whether every position ``x`` lies within the limits (False for a NaN)."""
+        if self._bounded:
+            return bool(self.lower <= x.min()) and bool(x.max() <= self.upper)
+        low = x.min()
+        return bool(low == low)  # not NaN (as Python's chained comparison with infinities)
+
+    def _scalar_profile(self, i: int, n: int, dt: float) -> tuple[list[float], list[float]]:
+        """Run :meth:`Drive.profile` on drive ``i`` alone (the scalar model itself)."""
+        d = self._scalar
+        d.position = float(self.position[i])
+        d.velocity = float(self.velocity[i])
+        d.command = float(self.command[i])
+        d.velocity_variation = float(self.velocity_variation[i])
+        d._pending_jump = float(self.pending_jump[i])
+        jumps, accels = d.profile(n, dt)
+        return jumps, accels
+
+    def _limited_profile(self, n: int, dt: float) -> tuple[_Array, _Array] | None:
+        """:meth:`profile` of acceleration-limited drives without lag or pending jumps.
+
+        The common case in few numpy operations: every drive ramping at the
+        full acceleration for all ``n`` substeps (or cruising at its command)
+        takes the closed form of :meth:`Drive.profile` over all drives at
+        once; the few that reach their command within the step run the
+        scalar :meth:`Drive.profile`. Returns None (nothing changed) when a
+        drive sits at an end stop or would pass one: :meth:`profile` then
+        takes its general path.
+        """
+        x0, v0, cmd = self.position, self.velocity, self.command
+        if self._bounded and not (x0.min() > self.lower and x0.max() < self.upper):
+            return None  # a command may be blocked by an end stop
+        amax = self.spec.max_acceleration
+        dv_max = amax * dt
+        if n == 1:  # Drive.profile's one-substep form (that of Drive.advance)
+            dv = cmd - v0
+            np.minimum(dv, dv_max, out=dv)
+            np.maximum(dv, -dv_max, out=dv)
+            v1 = v0 + dv
+            x = substep_position(x0, v0, v1, dt)
+            if not self._in_limits(x):
+                return None
+            change = v1 - v0
+            acc = change / dt
+            np.abs(change, out=change)
+            self.velocity_variation = self.velocity_variation + change
+            self.position, self.velocity = x, v1
+            return np.zeros((1, self.n)), acc[None, :]
+        gap = cmd - v0
+        steps = np.abs(gap)
+        steps /= dv_max  # k = int(steps) substeps at full acceleration
+        # a full-acceleration ramp over all n substeps (k >= n): a_max = +-amax, and
+        # ramp_velocity / ramp_position's acceleration terms are +-constants
+        a_max = np.copysign(amax, gap)
+        x = v0 * n
+        x += np.copysign(0.5 * amax * n * n * dt, gap)
+        x *= dt
+        x += x0
+        v1 = v0 + np.copysign(amax * n * dt, gap)
+        acc_row: Any = a_max
+        scalar: list[int] = []
+        if steps.min() < n:  # some drives cruise (v0 == cmd) or reach cmd within the step
+            flat = gap == 0.0
+            if np.count_nonzero(flat):
+                x = np.where(flat, cruise_position(x0, cmd, n, dt), x)
+                v1 = np.where(flat, cmd, v1)
+                acc_row = np.where(flat, 0.0, a_max)
+            scalar = np.flatnonzero((steps < n) & ~flat).tolist()
+        if not self._in_limits(x):
+            if self._bounded:
+                out = (x < self.lower) | (x > self.upper)
+            else:
+                out = x != x
+            scalar = sorted(set(scalar) | set(np.flatnonzero(out).tolist()))
+        accels = np.empty((n, self.n))
+        accels[:] = acc_row
+        jumps = np.zeros((n, self.n))
+        variation = self.velocity_variation + np.abs(v1 - v0)
+        if scalar:
+            d = self._scalar
+            for i in scalar:
+                j, a = self._scalar_profile(i, n, dt)
+                x[i], v1[i], variation[i] = d.position, d.velocity, d.velocity_variation
+                self.pending_jump[i] = d._pending_jump
+                jumps[:, i] = j
+                accels[:, i] = a
+                if any(j):
+                    self.jumped = True
+        self.position, self.velocity, self.velocity_variation = x, v1, variation
+        return jumps, accels
+
+    def profile(self, n: int, dt: float) -> tuple[_Array, _Array]:
+        """Advance ``n`` substeps; return the jumps and accelerations, shape ``(n, self.n)`` each.
+
+        Crane by crane the same as :meth:`Drive.profile` (or, with
+        ``skip_still``, nothing for a drive still and commanded still).
+        :attr:`jumped` tells whether any jump is nonzero.
+        """
+        still = (
+            np.count_nonzero(self.velocity)
+            or np.count_nonzero(self.command)
+            or np.count_nonzero(self.pending_jump)
+        ) == 0
+        if not self.skip_still or still:
+            return self._profile(n, dt, still)
+        # the model skips its still drives: they keep their state (its signed zeros too)
+        idle = (self.velocity == 0.0) & (self.command == 0.0) & (self.pending_jump == 0.0)
+        if not np.count_nonzero(idle):
+            return self._profile(n, dt, still)
+        kept = (self.position.copy(), self.velocity.copy(), self.velocity_variation.copy())
+        jumps, accels = self._profile(n, dt, still)
+        self.position = np.where(idle, kept[0], self.position)
+        self.velocity = np.where(idle, kept[1], self.velocity)
+        self.velocity_variation = np.where(idle, kept[2], self.velocity_variation)
+        self.pending_jump[idle] = 0.0
+        jumps[:, idle] = 0.0
+        accels[:, idle] = 0.0
+        return jumps, accels
+
+    def _profile(self, n: int, dt: float, still: bool) -> tuple[_Array, _Array]:
+        """:meth:`profile` of every drive (``still``: every one still, commanded still)."""
+        spec = self.spec
+        jumps = np.zeros((n, self.n))
+        rest: NDArray[np.bool_] | None = None  # drives left to advance substep by substep
+        self.jumped = False
+        if still:
+            # every drive still and commanded to stay still: nothing moves
+            if self.skip_still:
+                return jumps, np.zeros((n, self.n))
+            if not np.count_nonzero(np.signbit(self.velocity) | np.signbit(self.command)):
+                # every velocity and command +0.0: Drive.profile only adds +0.0 to
+                # the position (which makes a -0.0 one +0.0)
+                self.position = self.position + 0.0
+                return jumps, np.zeros((n, self.n))
+        if spec.time_constant == 0.0 and not spec.ideal and not np.count_nonzero(self.pending_jump):
+            fast = self._limited_profile(n, dt)
+            if fast is not None:
+                return fast
+        if n > 1 and spec.time_constant == 0.0:
+            x0, v0 = self.position, self.velocity
+            cmd = self._effective_command(x0, self.command)
+            with np.errstate(invalid="ignore", over="ignore"):
+                if spec.ideal:
+                    x = cruise_position(x0, cmd, n, dt)
+                    v1 = cmd
+                    acc_rows: Any = 0.0
+                else:
+                    gap = cmd - v0
+                    flat = gap == 0.0  # v0 == cmd
+                    any_flat = bool(np.count_nonzero(flat))
+                    # the sign of gap where it is nonzero (flat drives do not use it)
+                    a_max = np.copysign(spec.max_acceleration, gap)
+                    k = (np.abs(gap) / (spec.max_acceleration * dt)).astype(np.int64)
+                    full = k >= n
+                    x = ramp_position(x0, v0, a_max, n, dt)
+                    v1 = ramp_velocity(v0, a_max, n, dt)
+                    acc_rows = a_max
+                    if any_flat:
+                        full |= flat
+                        x = np.where(flat, cruise_position(x0, cmd, n, dt), x)
+                        v1 = np.where(flat, cmd, v1)
+                        acc_rows = np.where(flat, 0.0, a_max)
+                    if not full.all():
+                        partial = (gap - a_max * k * dt) / dt
+                        x = np.where(full, x, ramp_cruise_position(x0, v0, a_max, k, n, cmd, dt))
+                        v1 = np.where(full, v1, cmd)
+                        t = np.arange(n)[:, None]
+                        acc_rows = np.where(
+                            full | (t < k), acc_rows, np.where(t == k, partial, 0.0)
+                        )
+                if self._bounded:
+                    ok = (self.lower <= x) & (x <= self.upper)
+                else:
+                    ok = x == x  # not NaN (as Python's chained comparison with infinities)
+                if np.count_nonzero(self.pending_jump):
+                    ok &= self.pending_jump == 0.0
+            all_ok = bool(ok.all())
+            if spec.ideal:
+                jumps[0] = cmd - v0 if all_ok else np.where(ok, cmd - v0, 0.0)
+                self.jumped = True
+            accels = np.empty((n, self.n))
+            accels[:] = acc_rows if all_ok else np.where(ok, acc_rows, 0.0)
+            if all_ok:
+                self.velocity_variation = self.velocity_variation + np.abs(v1 - v0)
+                self.position = x
+                self.velocity = np.array(v1, dtype=np.float64)
+            else:
+                self.velocity_variation = np.where(
+                    ok, self.velocity_variation + np.abs(v1 - v0), self.velocity_variation
+                )
+                self.position = np.where(ok, x, x0)
+                self.velocity = np.where(ok, v1, v0)
+                rest = ~ok
+        else:
+            accels = np.zeros((n, self.n))
+            rest = np.ones(self.n, dtype=bool)
+        if rest is not None:
+            index = None if rest.all() else np.flatnonzero(rest)
+            for i in range(n):
+                j, a = self._advance(index, dt)
+                if index is None:
+                    jumps[i], accels[i] = j, a
+                else:
+                    jumps[i, index], accels[i, index] = j, a
+            self.jumped = True
+        return jumps, accels
+
+
+def all_still(drives: list[DriveBatch]) -> NDArray[np.bool_]:
+    """Whether every one of ``drives`` (of the same cranes) is still, crane by crane."""
+    if len(drives) == 1:
+        return drives[0].still()
+    if any(np.count_nonzero(d.pending_jump) for d in drives):
+        still = drives[0].still()
+        for d in drives[1:]:
+            still &= d.still()
+        return still
+    moving = np.array([d.velocity for d in drives]).any(axis=0)
+    return np.logical_not(moving)
