@@ -7,7 +7,8 @@ gymnasium's ``CartPole-v1`` (single env), then every crane env as a single env
 (``gymnasium.make_vec(..., vectorization_mode="vector_entry_point")``) of
 N = 8, 64 and 256 cranes, all with random actions drawn from their action
 spaces before the timed loop (the sampler's cost is not counted). A vector
-env's rate counts env steps (N per call). Each ratio is the median over the
+env's rate counts env steps (N per call), over at least one whole episode
+and its autoreset. Each ratio is the median over the
 rounds of the rate divided by that round's ``CartPole-v1`` rate, so the
 figures survive a machine whose load changes.
 
@@ -81,11 +82,18 @@ def has_vector_env(env_id: str) -> bool:
 
 
 def vector_steps_per_second(env_id: str, num_envs: int, n_steps: int, seed: int = 0) -> float:
-    """Env steps per second (``num_envs`` per call) of the native vector env of ``env_id``."""
+    """Env steps per second (``num_envs`` per call) of the native vector env of ``env_id``.
+
+    Over ``n_steps`` env steps, and at least one whole episode and the
+    autoreset after it (as the single-env timing, whose ``n_steps`` span
+    several episodes and their resets).
+    """
     env = gym.make_vec(env_id, num_envs=num_envs, vectorization_mode="vector_entry_point")
     env.reset(seed=seed)
     env.action_space.seed(seed)
-    calls = max(1, n_steps // num_envs)
+    unwrapped: Any = env.unwrapped
+    episode = math.ceil(unwrapped.episode_duration / unwrapped.control_dt - 1e-9)
+    calls = max(episode + 1, n_steps // num_envs)
     actions = [env.action_space.sample() for _ in range(calls)]
     step = env.step
     t0 = time.perf_counter()

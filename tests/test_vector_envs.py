@@ -22,7 +22,9 @@ from gymnasium.vector import AutoresetMode
 import crane_envs  # noqa: F401
 from crane_envs.envs.planar import PlanarCraneVectorEnv
 from crane_envs.envs.tower import TowerCraneVectorEnv
+from crane_envs.physics import planar as planar_physics
 from crane_envs.physics.drives import Drive, DriveBatch, DriveSpec
+from crane_envs.physics.planar import acos_array, atan2_array
 
 PLANAR = "crane_envs/PlanarCrane-v0"
 TOWER = "crane_envs/TowerCrane-v0"
@@ -55,6 +57,15 @@ CASES = [
             "ideal_drive": True,
             "damping_ratio": 0.05,
             "episode_duration": 0.5,
+        },
+    ),
+    (
+        # the acceleration-limited drives, all five driven
+        TOWER,
+        {
+            "actuated": ("base_x", "base_y", "slew", "trolley", "hoist"),
+            "base_direction": "random",
+            "episode_duration": 0.8,
         },
     ),
     (
@@ -293,6 +304,38 @@ def test_drive_batch_follows_drive_exactly(spec, lower, upper, substeps):
             assert (batch.position[i], batch.velocity[i]) == (d.position, d.velocity)
             assert batch.velocity_variation[i] == d.velocity_variation
             assert batch.pending_jump[i] == d._pending_jump
+
+
+def test_array_atan2_and_acos_are_maths_bit_for_bit():
+    rng = np.random.default_rng(5)
+    y = rng.standard_normal(20_000) * 10.0 ** rng.uniform(-4, 2, 20_000)
+    x = rng.standard_normal(20_000) * 10.0 ** rng.uniform(-4, 2, 20_000)
+    c = np.sin(y)
+    got_atan2, got_acos = atan2_array(y, x), acos_array(c)
+    want_atan2 = [math.atan2(a, b) for a, b in zip(y.tolist(), x.tolist(), strict=True)]
+    assert got_atan2.tobytes() == np.array(want_atan2).tobytes()
+    assert got_acos.tobytes() == np.array([math.acos(v) for v in c.tolist()]).tobytes()
+
+
+def test_numpy_functions_that_differ_from_math_are_not_used(monkeypatch):
+    # a numpy function one ulp off for some inputs (as numpy's SIMD versions can be)
+    arctan2 = np.arctan2
+
+    def off(y, x):
+        out = arctan2(y, x)
+        return np.where(np.arange(out.size) % 997 == 0, np.nextafter(out, np.inf), out)
+
+    planar_physics.numpy_matches_math.cache_clear()
+    try:
+        monkeypatch.setattr(planar_physics.np, "arctan2", off)
+        assert not planar_physics.numpy_matches_math("atan2")
+        y, x = np.full(2000, 0.3), np.linspace(0.1, 2.0, 2000)
+        assert atan2_array(y, x).tolist() == [math.atan2(0.3, b) for b in x.tolist()]
+        with pytest.raises(ValueError, match="name"):
+            planar_physics.numpy_matches_math("hypot")
+    finally:
+        monkeypatch.undo()
+        planar_physics.numpy_matches_math.cache_clear()
 
 
 @pytest.mark.parametrize("cls", [PlanarCraneVectorEnv, TowerCraneVectorEnv])

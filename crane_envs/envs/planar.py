@@ -18,6 +18,7 @@ from crane_envs.physics.planar import (
     PlanarCraneBatch,
     PlanarCraneConfig,
     PlanarCraneModel,
+    acos_array,
     map_float,
     modal_decomposition,
     mode_amplitudes,
@@ -435,8 +436,8 @@ def swing_amplitudes(theta: np.ndarray, theta_dot: np.ndarray, length: Any, g: f
     """
     c = swing_cosine(np.cos(theta), theta_dot, length, g)
     if c.min() > -1.0 and c.max() < 1.0:  # the common case: no branch of the scalar's taken
-        return map_float(math.acos, c)
-    acos = map_float(math.acos, np.minimum(np.maximum(c, -1.0), 1.0))
+        return acos_array(c)
+    acos = acos_array(np.minimum(np.maximum(c, -1.0), 1.0))
     return np.where(c <= -1.0, math.pi, np.where(c < 1.0, acos, 0.0))
 
 

@@ -33,6 +33,15 @@ _OPTION_BOUNDS = {
 """Largest magnitude and unit of each scalar reset option."""
 
 
+def position_error(dx: float, dy: float, dl: float) -> float:
+    """Position error (m): ``hypot(hypot(dx, dy), dl)``.
+
+    ``dx``, ``dy``: the suspension point's offset from its target (m); ``dl``:
+    the cable length's error (m). One formula for the single and the vector env.
+    """
+    return math.hypot(math.hypot(dx, dy), dl)
+
+
 class TowerCraneEnv(CraneEnv):
     r"""Move a mobile tower crane without leaving its payload swinging.
 
@@ -445,8 +454,9 @@ class TowerCraneEnv(CraneEnv):
         m = self.model
         assert m is not None
         sx, sy = m.suspension()
-        err = math.hypot(sx - self._target_s[0], sy - self._target_s[1])
-        return math.hypot(err, m.cable_length - self._targets[4])
+        return position_error(
+            sx - self._target_s[0], sy - self._target_s[1], m.cable_length - self._targets[4]
+        )
 
     def _step_info(self, info: dict[str, Any]) -> None:
         radial, tangential = self.swing_amplitudes()
@@ -555,5 +565,9 @@ class TowerCraneVectorEnv(CraneVectorEnv):
     def _position_error(self) -> np.ndarray:
         phys = self.physics
         sx, sy = phys.suspension()
-        err = map_float(math.hypot, sx - self._target_s[0], sy - self._target_s[1])
-        return map_float(math.hypot, err, phys.drives[4].position - self._targets[4])
+        return map_float(
+            position_error,
+            sx - self._target_s[0],
+            sy - self._target_s[1],
+            phys.drives[4].position - self._targets[4],
+        )

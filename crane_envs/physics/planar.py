@@ -53,6 +53,7 @@ Angles are measured from the downward vertical, positive when the body lies at
 
 from __future__ import annotations
 
+import functools
 import math
 import warnings
 from collections.abc import Sequence
@@ -840,6 +841,52 @@ def map_float(function: Any, *columns: np.ndarray) -> np.ndarray:
     return out.reshape(shape) if len(shape) != 1 else out
 
 
+def _check_sample() -> tuple[np.ndarray, np.ndarray]:
+    """Test inputs for :func:`numpy_matches_math`: wide magnitudes, both signs, edges."""
+    rng = np.random.default_rng(20261216)
+    size = 50_000
+    y = rng.standard_normal(size) * 10.0 ** rng.uniform(-6.0, 3.0, size)
+    x = rng.standard_normal(size) * 10.0 ** rng.uniform(-6.0, 3.0, size)
+    edges = np.array([0.0, -0.0, 1.0, -1.0, 1e-300, -1e-300, 0.5, -0.5, 1.0 - 1e-16, -1.0 + 1e-16])
+    return np.concatenate([y, edges, edges]), np.concatenate([x, edges, edges[::-1]])
+
+
+@functools.cache
+def numpy_matches_math(name: str) -> bool:
+    """Whether numpy's ``arctan2`` (``"atan2"``) or ``arccos`` (``"acos"``) is ``math``'s here.
+
+    Where numpy has a SIMD version of the function for this CPU (SVML on
+    AVX-512 machines), it differs from ``math``'s (the C library's) in the
+    last bit for a few percent of inputs; elsewhere numpy calls the C
+    library's function too. Checked once per process on 50 000 inputs over
+    wide magnitudes and the edges: any difference and the batch models apply
+    ``math``'s function element by element instead (:func:`map_float`).
+    """
+    y, x = _check_sample()
+    if name == "atan2":
+        fast, exact = np.arctan2(y, x), map_float(math.atan2, y, x)
+    elif name == "acos":
+        c = np.concatenate([np.tanh(y), np.linspace(-1.0, 1.0, 10_001)])
+        fast, exact = np.arccos(c), map_float(math.acos, c)
+    else:
+        raise ValueError(f"name must be 'atan2' or 'acos', got {name!r}")
+    return bool(np.array_equal(fast.view(np.int64), exact.view(np.int64)))
+
+
+def atan2_array(y: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """``math.atan2`` element by element (bit for bit): numpy's where it is the same."""
+    if numpy_matches_math("atan2"):
+        return np.arctan2(y, x)
+    return map_float(math.atan2, y, x)
+
+
+def acos_array(c: np.ndarray) -> np.ndarray:
+    """``math.acos`` element by element (bit for bit), ``-1 <= c <= 1``: numpy's where the same."""
+    if numpy_matches_math("acos"):
+        return np.arccos(c)
+    return map_float(math.acos, c)
+
+
 def _hypot(x: np.ndarray, y: np.ndarray) -> np.ndarray:
     return map_float(math.hypot, x, y)
 
@@ -951,7 +998,7 @@ class PlanarCraneBatch:
                 dx, dy, dvx, dvy = x, y, vx, vy
             else:
                 dx, dy, dvx, dvy = x - sx, y - sy, vx - svx, vy - svy
-            angles.append(map_float(math.atan2, dx, -dy))
+            angles.append(atan2_array(dx, -dy))
             rates.append(link_rate(dx, dy, dvx, dvy))
             sx, sy, svx, svy = x, y, vx, vy
         return angles, rates

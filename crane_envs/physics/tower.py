@@ -85,7 +85,7 @@ from crane_envs.physics.checks import (
 )
 from crane_envs.physics.chipmunk import RawSpace
 from crane_envs.physics.drives import Drive, DriveBatch, DriveSpec, all_still
-from crane_envs.physics.planar import GRAVITY, map_float
+from crane_envs.physics.planar import GRAVITY, atan2_array
 
 __all__ = ["TowerCraneBatch", "TowerCraneConfig", "TowerCraneModel"]
 
@@ -671,10 +671,6 @@ class TowerCraneModel:
         return ModalModel([w, w], [z, z], gains, INPUTS, ("radial", "tangential"))
 
 
-def _atan2(y: np.ndarray, x: np.ndarray) -> np.ndarray:
-    return map_float(math.atan2, y, x)
-
-
 class TowerCraneBatch:
     """``n`` tower cranes of one configuration in one Chipmunk space: a vector env's physics.
 
@@ -749,7 +745,7 @@ class TowerCraneBatch:
         """Radial and tangential swing angles and rates (as the single model's)."""
         slew = self.drives[2]
         return jib_frame(
-            tuple(self._relative), slew.position, slew.velocity, np.cos, np.sin, _atan2
+            tuple(self._relative), slew.position, slew.velocity, np.cos, np.sin, atan2_array
         )
 
     def drives_still(self) -> np.ndarray:
