@@ -15,7 +15,6 @@ from crane_envs.metrics import swing_amplitude_scalar
 from crane_envs.modal import ModalModel
 from crane_envs.physics.checks import MAX_POSITION, real
 from crane_envs.physics.drives import drive_spec
-from crane_envs.physics.planar import map_float
 from crane_envs.physics.tower import INPUTS, TowerCraneBatch, TowerCraneConfig, TowerCraneModel
 
 __all__ = ["TowerCraneEnv", "TowerCraneVectorEnv"]
@@ -33,13 +32,18 @@ _OPTION_BOUNDS = {
 """Largest magnitude and unit of each scalar reset option."""
 
 
-def position_error(dx: float, dy: float, dl: float) -> float:
+def position_error(dx: Any, dy: Any, dl: Any, hypot: Any = math.hypot) -> Any:
     """Position error (m): ``hypot(hypot(dx, dy), dl)``.
 
     ``dx``, ``dy``: the suspension point's offset from its target (m); ``dl``:
-    the cable length's error (m). One formula for the single and the vector env.
+    the cable length's error (m). One formula for the single env (floats,
+    ``math.hypot``) and the vector env (lists, ``math.hypot`` mapped over them).
     """
-    return math.hypot(math.hypot(dx, dy), dl)
+    return hypot(hypot(dx, dy), dl)
+
+
+def _mapped_hypot(x: Any, y: Any) -> Any:
+    return map(math.hypot, x, y)
 
 
 class TowerCraneEnv(CraneEnv):
@@ -565,9 +569,7 @@ class TowerCraneVectorEnv(CraneVectorEnv):
     def _position_error(self) -> np.ndarray:
         phys = self.physics
         sx, sy = phys.suspension()
-        return map_float(
-            position_error,
-            sx - self._target_s[0],
-            sy - self._target_s[1],
-            phys.drives[4].position - self._targets[4],
-        )
+        dx, dy = (sx - self._target_s[0]).tolist(), (sy - self._target_s[1]).tolist()
+        dl = (phys.drives[4].position - self._targets[4]).tolist()
+        errors = position_error(dx, dy, dl, _mapped_hypot)  # no Python call per crane
+        return np.fromiter(errors, dtype=np.float64, count=self.num_envs)
