@@ -127,6 +127,8 @@ class CraneVectorEnv(VectorEnv):
         """Whether every crane has taken as many steps of its episode as the others."""
         self._started = False
         self._all = np.arange(n)
+        self._everyone = np.ones(n, dtype=bool)
+        """Every env (read only: copied where a mask is handed out)."""
 
     # ------------------------------------------------------------------ hooks
     def _make_physics(self) -> Any:  # pragma: no cover - abstract
@@ -304,8 +306,11 @@ class CraneVectorEnv(VectorEnv):
         self._time = time = steps * self.control_dt
         self._last_action = c.T.copy()
         self._after_physics()
+        # every crane as far into its episode as the others: one time for all
+        aligned = self._aligned and not some_reset
         # the raw reference over the coming control step (PulseReference.mean_velocity)
-        if float(time.min()) >= self._ref_end:  # every reference is over: no overlap
+        earliest = float(time[0]) if aligned else float(time.min())
+        if earliest >= self._ref_end:  # every reference is over: no overlap
             self._ref_now = np.zeros_like(self._ref_velocity)
         else:
             t1 = time + self.control_dt
@@ -332,7 +337,6 @@ class CraneVectorEnv(VectorEnv):
         # this step's row of each crane's episode history (one row for all when every
         # crane is as far into its episode as the others: no fancy indexing)
         first = int(steps[0])
-        aligned = self._aligned and not some_reset
         last_row = first if aligned else int(steps.max())
         if last_row >= self._amps.shape[0]:  # pragma: no cover - by the row count
             raise RuntimeError("episode longer than its duration (please report this)")
@@ -388,10 +392,9 @@ class CraneVectorEnv(VectorEnv):
         err: _FloatArray,
     ) -> dict[str, Any]:
         """Return the infos of a step in ``SyncVectorEnv``'s layout (stepped envs, then resets)."""
-        n = self.num_envs
         infos: dict[str, Any] = {}
         if resetting is None:
-            stepped = np.ones(n, dtype=bool)
+            stepped = self._everyone.copy()
         else:
             stepped = ~resetting
         if np.count_nonzero(stepped):
