@@ -66,6 +66,26 @@ def ramp_cruise_position(x: Any, v0: Any, a: Any, k: Any, n: int, cmd: Any, dt: 
     return x + (v0 + 0.5 * a * k * dt) * k * dt + 0.5 * (v_k + cmd) * dt + cmd * (n - k - 1) * dt
 
 
+def ramp_to_command(
+    x: float, v0: float, cmd: float, max_acceleration: float, n: int, dt: float
+) -> tuple[float, int, float, float, float]:
+    """``n`` substeps of full acceleration towards ``cmd`` (``v0 != cmd``), cruising once there.
+
+    Returns ``(a, k, partial, position, velocity)``: ``k`` substeps at ``a``
+    (``+-max_acceleration``), then, if ``k < n``, one at ``partial`` that
+    reaches ``cmd`` and the rest at zero acceleration; the position and
+    velocity after the ``n`` substeps.
+    """
+    dv_max = max_acceleration * dt
+    gap = cmd - v0
+    a = max_acceleration if gap > 0 else -max_acceleration
+    k = int(abs(gap) / dv_max)
+    if k >= n:
+        return a, k, 0.0, ramp_position(x, v0, a, n, dt), ramp_velocity(v0, a, n, dt)
+    partial = (gap - a * k * dt) / dt
+    return a, k, partial, ramp_cruise_position(x, v0, a, k, n, cmd, dt), cmd
+
+
 @dataclass(frozen=True)
 class DriveSpec:
     r"""Limits and behaviour of one drive.
@@ -283,19 +303,13 @@ class Drive:
                 x = cruise_position(self.position, cmd, n, dt)
                 v1 = cmd
             else:
-                dv_max = spec.max_acceleration * dt
-                gap = cmd - v0
-                a_max = spec.max_acceleration if gap > 0 else -spec.max_acceleration
-                k = int(abs(gap) / dv_max)
+                a_max, k, partial, x, v1 = ramp_to_command(
+                    self.position, v0, cmd, spec.max_acceleration, n, dt
+                )
                 if k >= n:
                     accels = [a_max] * n
-                    v1 = ramp_velocity(v0, a_max, n, dt)
-                    x = ramp_position(self.position, v0, a_max, n, dt)
                 else:
-                    partial = (gap - a_max * k * dt) / dt
                     accels = [a_max] * k + [partial] + [0.0] * (n - k - 1)
-                    x = ramp_cruise_position(self.position, v0, a_max, k, n, cmd, dt)
-                    v1 = cmd
             if self.lower <= x <= self.upper:
                 self.velocity_variation += abs(v1 - v0)
                 self.position = x
@@ -510,6 +524,24 @@ class DriveBatch:
         accels = np.empty((n, self.n))
         accels[:] = acc_row
         jumps = np.zeros((n, self.n))
+        if scalar:
+            # the drives reaching their command within the step: Drive.profile's closed
+            # form (ramp_to_command) on each, unless it would pass an end stop
+            x0l, v0l, cmdl = x0.tolist(), v0.tolist(), cmd.tolist()
+            lo, hi = self.lower, self.upper
+            rest = []
+            for i in scalar:
+                if v0l[i] == cmdl[i]:  # cruising (at an end stop's reach): Drive.profile
+                    rest.append(i)
+                    continue
+                _, k, partial, xi, _ = ramp_to_command(x0l[i], v0l[i], cmdl[i], amax, n, dt)
+                if k < n and lo <= xi <= hi:
+                    x[i], v1[i] = xi, cmdl[i]
+                    accels[k, i] = partial  # (a_max before it, as filled)
+                    accels[k + 1 :, i] = 0.0
+                else:
+                    rest.append(i)
+            scalar = rest
         variation = self.velocity_variation + np.abs(v1 - v0)
         if scalar:
             d = self._scalar
