@@ -830,10 +830,12 @@ class PlanarCraneModel:
 def map_float(function: Any, *columns: np.ndarray) -> np.ndarray:
     """Apply a ``math`` function element by element (exactly the scalar model's values).
 
-    numpy's vectorized ``arctan2``, ``arccos`` and ``hypot`` may differ from
-    ``math``'s in the last bit; the batch models call this instead so that
-    every crane follows the single model bit for bit. The columns may have
-    any shape (all the same); so has the result.
+    numpy's ``hypot`` (the C library's) differs from ``math.hypot`` (CPython's
+    own) in the last bit for some inputs, and so may its ``arctan2`` and
+    ``arccos`` (see :func:`numpy_matches_math`); the batch models call this
+    instead where they must, so that every crane follows the single model
+    bit for bit. The columns may have any shape (all the same); so has the
+    result.
     """
     shape = columns[0].shape
     lists = [c.ravel().tolist() for c in columns]
