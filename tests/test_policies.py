@@ -7,6 +7,7 @@ import math
 import gymnasium as gym
 import numpy as np
 import pytest
+from _episodes import run
 
 import crane_envs  # noqa: F401
 from baselines import policies as P
@@ -14,16 +15,6 @@ from baselines import shapers as S
 
 PLANAR = "crane_envs/PlanarCrane-v0"
 TOWER = "crane_envs/TowerCrane-v0"
-
-
-def run(env, policy, seed=0, options=None):
-    obs, _ = env.reset(seed=seed, options=options)
-    policy.reset()
-    while True:
-        action, _ = policy.predict(obs)
-        obs, _, terminated, truncated, info = env.step(action)
-        if terminated or truncated:
-            return info["episode_metrics"]
 
 
 def residuals(env_kwargs, names, plant=None, options=None, **policy_kwargs):

@@ -12,6 +12,7 @@ import math
 import gymnasium as gym
 import numpy as np
 import pytest
+from _episodes import run
 
 import crane_envs  # noqa: F401  (registers the envs)
 from baselines import evaluate as ev
@@ -52,13 +53,7 @@ def _episode(policy_builder, seed, frequency_error=0.0):
     policy = policy_builder(nominal)
     length = 1.245 / (1.0 + frequency_error) ** 2
     env = gym.make(TOWER, actuated=("slew",), cable_length=length)
-    obs, _ = env.reset(seed=seed)
-    policy.reset()
-    while True:
-        action, _ = policy.predict(obs)
-        obs, _, terminated, truncated, info = env.step(action)
-        if terminated or truncated:
-            return info["episode_metrics"]
+    return run(env, policy, seed)
 
 
 @pytest.fixture(scope="module")
