@@ -211,13 +211,35 @@ def test_non_finite_actions_raise_naming_actions_and_leave_every_env_unchanged(e
 
 @pytest.mark.parametrize(
     "actions",
-    [np.zeros((N + 1, 1)), np.zeros(N), [["a"]] * N, np.zeros((N, 1), dtype=complex), None],
+    [
+        np.zeros((N + 1, 1)),
+        np.zeros(N),
+        [["a"]] * N,
+        np.zeros((N, 1), dtype=complex),
+        None,
+        [[True]] * N,
+        np.array([[True]] * N, dtype=object),
+    ],
 )
 def test_malformed_actions_raise_naming_actions(actions):
     vec = native(PLANAR)
     vec.reset(seed=0)
     with pytest.raises(ValueError, match="actions must be an array of real numbers"):
         vec.step(actions)
+
+
+def test_actions_of_any_real_numbers_are_taken_as_the_single_envs_take_them():
+    # Python ints and floats, mixed, in lists or object arrays: as a float array
+    vec, ref = native(PLANAR), sync(PLANAR)
+    vec.reset(seed=4)
+    ref.reset(seed=4)
+    for actions in ([[1], [0.25], [-1]], np.array([[1], [0.5], [-0.25]], dtype=object)):
+        a, b = vec.step(actions), ref.step(np.asarray(actions, dtype=np.float64))
+        assert a[0].tobytes() == b[0].tobytes() and a[1].tolist() == b[1].tolist()
+    single = gym.make(PLANAR)
+    single.reset(seed=0)
+    for action in ([1], np.array([0.5], dtype=object), (0,)):
+        assert np.isfinite(single.step(action)[0]).all()
 
 
 @pytest.mark.parametrize("num_envs", [0, -2, 1.5, True, "4"])

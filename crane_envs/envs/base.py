@@ -83,6 +83,33 @@ class PulseReference:
         return self.velocity * overlap / (t1 - t0) if overlap > 0.0 else 0.0
 
 
+def real_array(value: Any, shape: tuple[int, ...], expected: str) -> np.ndarray:
+    """Return ``value`` as a float64 array of ``shape``, or raise ``ValueError``.
+
+    Accepts arrays, lists and tuples of real numbers (floats and integers,
+    not booleans, strings, complex numbers or dates); the error message is
+    ``expected`` followed by what was given. The actions of the single and
+    the vector envs.
+    """
+    try:
+        arr = np.asarray(value)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"{expected}, got {value!r}") from exc
+    if arr.shape != shape:
+        raise ValueError(f"{expected}, got shape {arr.shape}: {value!r}")
+    kind = arr.dtype.kind
+    if kind in "fiu":
+        return arr.astype(np.float64)
+    if kind == "O" and all(
+        isinstance(v, numbers.Real) and not isinstance(v, (bool, np.bool_)) for v in arr.flat
+    ):
+        try:
+            return arr.astype(np.float64)
+        except (TypeError, ValueError, OverflowError) as exc:
+            raise ValueError(f"{expected}, got {value!r}") from exc
+    raise ValueError(f"{expected}, got dtype {arr.dtype}: {value!r}")
+
+
 class CraneEnv(gym.Env):
     """Base class: template ``step``, action checks, raw reference and metrics.
 
@@ -431,33 +458,15 @@ class CraneEnv(gym.Env):
     def _action_values(self, action: Any) -> list[float]:
         """Return an action that is not a float array of the right shape as a list of floats.
 
-        Accepts arrays, lists and tuples of real numbers (floats and integers,
-        not booleans, strings, complex numbers or dates) of shape
-        ``(len(actuated),)``; anything else raises ``ValueError`` before the
-        state is touched.
+        See :func:`real_array`; anything but real numbers of shape
+        ``(len(actuated),)`` raises ``ValueError`` before the state is touched.
         """
         n_act = len(self.actuated)
         expected = (
             f"action must be an array of real numbers of shape ({n_act},) for actuated inputs "
             f"{list(self.actuated)}"
         )
-        try:
-            arr = np.asarray(action)
-        except (TypeError, ValueError) as exc:
-            raise ValueError(f"{expected}, got {action!r}") from exc
-        if arr.shape != (n_act,):
-            raise ValueError(f"{expected}, got shape {arr.shape}: {action!r}")
-        kind = arr.dtype.kind
-        if kind in "fiu":
-            return [float(v) for v in arr.tolist()]
-        if kind == "O" and all(
-            isinstance(v, numbers.Real) and not isinstance(v, (bool, np.bool_)) for v in arr
-        ):
-            try:
-                return [float(v) for v in arr]
-            except (TypeError, ValueError, OverflowError) as exc:
-                raise ValueError(f"{expected}, got {action!r}") from exc
-        raise ValueError(f"{expected}, got dtype {arr.dtype}: {action!r}")
+        return real_array(action, (n_act,), expected).tolist()
 
     def render(self) -> np.ndarray | None:
         """Draw the crane (``rgb_array``: an (H, W, 3) uint8 array; ``human``: a window)."""

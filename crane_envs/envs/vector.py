@@ -37,7 +37,7 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 from numpy.typing import NDArray
 
-from crane_envs.envs.base import CraneEnv
+from crane_envs.envs.base import CraneEnv, real_array
 from crane_envs.metrics import episode_metrics
 
 __all__ = ["CraneVectorEnv"]
@@ -243,15 +243,7 @@ class CraneVectorEnv(VectorEnv):
             f"actions must be an array of real numbers of shape ({n}, {k}) for actuated inputs "
             f"{list(self.actuated)}"
         )
-        try:
-            arr = np.asarray(actions)
-        except (TypeError, ValueError) as exc:
-            raise ValueError(f"{expected}, got {actions!r}") from exc
-        if arr.shape != (n, k):
-            raise ValueError(f"{expected}, got shape {arr.shape}")
-        if arr.dtype.kind not in "fiu":
-            raise ValueError(f"{expected}, got dtype {arr.dtype}")
-        return arr.astype(np.float64)
+        return real_array(actions, (n, k), expected)
 
     def step(
         self, actions: Any
