@@ -36,7 +36,9 @@ cancels the base's swing), but the radial excitation depends on
 :math:`\psi^2` and :math:`\dot\psi^2`, so a jib that swings out and back
 around its angle, rather than holding MI-ZV's 8 deg offset through the move,
 excites far less of it. The solution is a local minimum of a smooth problem
-(Levenberg-Marquardt from a zero start, deterministic, about 1.5 s); it
+(Levenberg-Marquardt from a zero start, about 1.5 s; the same result on the
+same machine, while the rounding of another CPU's BLAS kernels moves it
+slightly along a flat valley of the cost); it
 cancels what the kinematics allow within the slew's limits, not the swing
 exactly. Measured on the default tower crane (realistic drives, seeds 0..2,
 nominal and ±10/20 % frequency error, ``python -m agents.compare``): mean
