@@ -127,8 +127,6 @@ class CraneVectorEnv(VectorEnv):
         """Whether every crane has taken as many steps of its episode as the others."""
         self._started = False
         self._all = np.arange(n)
-        self._everyone = np.ones(n, dtype=bool)
-        """Every env (read only: copied where a mask is handed out)."""
 
     # ------------------------------------------------------------------ hooks
     def _make_physics(self) -> Any:  # pragma: no cover - abstract
@@ -386,7 +384,7 @@ class CraneVectorEnv(VectorEnv):
         """Return the infos of a step in ``SyncVectorEnv``'s layout (stepped envs, then resets)."""
         infos: dict[str, Any] = {}
         if resetting is None:
-            stepped = self._everyone.copy()
+            stepped = np.ones(self.num_envs, dtype=bool)
         else:
             stepped = ~resetting
         if np.count_nonzero(stepped):
