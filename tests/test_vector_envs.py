@@ -236,10 +236,13 @@ def test_actions_of_any_real_numbers_are_taken_as_the_single_envs_take_them():
     for actions in ([[1], [0.25], [-1]], np.array([[1], [0.5], [-0.25]], dtype=object)):
         a, b = vec.step(actions), ref.step(np.asarray(actions, dtype=np.float64))
         assert a[0].tobytes() == b[0].tobytes() and a[1].tolist() == b[1].tolist()
-    single = gym.make(PLANAR)
+    # the single env: the same as its float32 array fast path
+    single, twin = gym.make(PLANAR), gym.make(PLANAR)
     single.reset(seed=0)
+    twin.reset(seed=0)
     for action in ([1], np.array([0.5], dtype=object), (0,)):
-        assert np.isfinite(single.step(action)[0]).all()
+        a, b = single.step(action), twin.step(np.asarray(action, dtype=np.float32))
+        assert a[0].tobytes() == b[0].tobytes() and a[1] == b[1]
 
 
 @pytest.mark.parametrize("num_envs", [0, -2, 1.5, True, "4"])
