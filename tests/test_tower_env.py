@@ -91,6 +91,27 @@ def test_base_travel_perpendicular_to_the_jib_is_reported_as_tangential_swing():
     assert info["swing_amplitude"] == max(info["swing_radial"], info["swing_tangential"])
 
 
+def test_position_term_is_the_suspension_points_distance_from_the_targets_geometry():
+    # the target suspension point from the drives' targets (base + r (cos psi, sin psi)),
+    # the current one from the drives' positions, and the hoist's error in quadrature
+    env = gym.make(
+        TOWER_ID, actuated=("slew", "hoist"), trolley_distance=(0.2, 0.4), hoist_distance=(0.3, 0.5)
+    ).unwrapped
+    env.reset(seed=3)
+    tg = env._targets
+    rng = np.random.default_rng(0)
+    for _ in range(150):
+        *_, info = env.step(rng.uniform(-1.0, 1.0, 2).astype(np.float32))
+        d = env.model._drive_list
+        psi, r, ln = d[2].position, d[3].position, d[4].position
+        ex = d[0].position + r * math.cos(psi) - (tg[0] + tg[3] * math.cos(tg[2]))
+        ey = d[1].position + r * math.sin(psi) - (tg[1] + tg[3] * math.sin(tg[2]))
+        error = math.hypot(ex, ey, ln - tg[4])
+        expected = -env._weights[1] * error * env.control_dt
+        assert info["reward_terms"]["position"] == pytest.approx(expected, rel=1e-12, abs=1e-15)
+    assert error > 0.1  # (a move still under way: the term is not trivially zero)
+
+
 def test_workspace_end_terminates_with_a_reason():
     env = gym.make(TOWER_ID, actuated=("base_x",)).unwrapped
     env.reset(seed=0)

@@ -32,18 +32,17 @@ _OPTION_BOUNDS = {
 """Largest magnitude and unit of each scalar reset option."""
 
 
-def position_error(dx: Any, dy: Any, dl: Any, hypot: Any = math.hypot) -> Any:
-    """Position error (m): ``hypot(hypot(dx, dy), dl)``.
+def position_error(dx: Any, dy: Any, dl: Any, sqrt: Any = math.sqrt) -> Any:
+    """Position error (m): ``sqrt(dx^2 + dy^2 + dl^2)``.
 
     ``dx``, ``dy``: the suspension point's offset from its target (m); ``dl``:
-    the cable length's error (m). One formula for the single env (floats,
-    ``math.hypot``) and the vector env (lists, ``math.hypot`` mapped over them).
+    the cable length's error (m); bounded by the workspace, the jib and the
+    hoist (far below the 1e154 m at which the squares would overflow). One
+    formula for the single env (floats, ``math.sqrt``) and the vector env
+    (arrays, ``numpy.sqrt``): IEEE arithmetic and a correctly rounded square
+    root give both the same result, bit for bit.
     """
-    return hypot(hypot(dx, dy), dl)
-
-
-def _mapped_hypot(x: Any, y: Any) -> Any:
-    return map(math.hypot, x, y)
+    return sqrt(dx * dx + dy * dy + dl * dl)
 
 
 class TowerCraneEnv(CraneEnv):
@@ -569,7 +568,5 @@ class TowerCraneVectorEnv(CraneVectorEnv):
     def _position_error(self) -> np.ndarray:
         phys = self.physics
         sx, sy = phys.suspension()
-        dx, dy = (sx - self._target_s[0]).tolist(), (sy - self._target_s[1]).tolist()
-        dl = (phys.drives[4].position - self._targets[4]).tolist()
-        errors = position_error(dx, dy, dl, _mapped_hypot)  # no Python call per crane
-        return np.fromiter(errors, dtype=np.float64, count=self.num_envs)
+        dl = phys.drives[4].position - self._targets[4]
+        return position_error(sx - self._target_s[0], sy - self._target_s[1], dl, np.sqrt)
