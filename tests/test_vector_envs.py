@@ -313,20 +313,32 @@ def test_reset_mask_resets_only_those_envs():
     ],
 )
 @pytest.mark.parametrize("substeps", [1, 10])
-def test_drive_batch_follows_drive_exactly(spec, lower, upper, substeps):
+@pytest.mark.parametrize("skip_still", [False, True])
+def test_drive_batch_follows_drive_exactly(spec, lower, upper, substeps, skip_still):
+    # positions and velocities bit for bit (signed zeros too); with skip_still the model
+    # skips Drive.profile for a drive still and commanded still, as TowerCraneModel.step does
     rng = np.random.default_rng(7)
     n, dt = 6, 0.002
+
+    def bits(x):
+        return np.asarray(x, dtype=np.float64).tobytes()
+
     drives = [Drive(spec, 0.0, lower, upper) for _ in range(n)]
-    batch = DriveBatch(spec, n, lower, upper)
-    for _ in range(150):
-        cmd = rng.choice([-0.6, -0.5, 0.0, 0.01, 0.3, 0.5], n) * rng.uniform(0.9, 1.0, n)
+    batch = DriveBatch(spec, n, lower, upper, skip_still=skip_still)
+    for t in range(150):
+        cmd = rng.choice([-0.6, -0.5, -0.0, 0.0, 0.01, 0.3, 0.5], n) * rng.uniform(0.9, 1.0, n)
+        if t % 40 > 30:  # stretches with every drive (or all but one) commanded still
+            cmd[: n - t % 2] = 0.0
         batch.set_commands(cmd)
         jumps, accels = batch.profile(substeps, dt)
         for i, d in enumerate(drives):
             d.set_command(float(cmd[i]))
-            j, a = d.profile(substeps, dt)
+            if skip_still and d.is_still and d.command == 0.0:
+                j, a = [0.0] * substeps, [0.0] * substeps
+            else:
+                j, a = d.profile(substeps, dt)
             assert jumps[:, i].tolist() == j and accels[:, i].tolist() == a
-            assert (batch.position[i], batch.velocity[i]) == (d.position, d.velocity)
+            assert bits([batch.position[i], batch.velocity[i]]) == bits([d.position, d.velocity])
             assert batch.velocity_variation[i] == d.velocity_variation
             assert batch.pending_jump[i] == d._pending_jump
 

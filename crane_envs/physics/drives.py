@@ -380,6 +380,7 @@ class DriveBatch:
         self.pending_jump = np.zeros(self.n)
         self.jumped = False
         """Whether the last :meth:`profile` had a nonzero jump (an ideal drive, an end stop)."""
+        self._zeros: dict[int, _Array] = {}
         # a Drive of the same spec and limits, to run the scalar model on single cranes
         self._scalar = Drive(spec, min(max(0.0, self.lower), self.upper), self.lower, self.upper)
 
@@ -556,6 +557,15 @@ class DriveBatch:
         self.position, self.velocity, self.velocity_variation = x, v1, variation
         return jumps, accels
 
+    def _zero_profile(self, n: int) -> tuple[_Array, _Array]:
+        """Zero jumps and accelerations, shape ``(n, self.n)``: one read-only array per ``n``."""
+        zeros = self._zeros.get(n)
+        if zeros is None:
+            zeros = np.zeros((n, self.n))
+            zeros.setflags(write=False)
+            self._zeros[n] = zeros
+        return zeros, zeros
+
     def profile(self, n: int, dt: float) -> tuple[_Array, _Array]:
         """Advance ``n`` substeps; return the jumps and accelerations, shape ``(n, self.n)`` each.
 
@@ -563,13 +573,14 @@ class DriveBatch:
         ``skip_still``, nothing for a drive still and commanded still).
         :attr:`jumped` tells whether any jump is nonzero.
         """
-        still = (
-            np.count_nonzero(self.velocity)
-            or np.count_nonzero(self.command)
-            or np.count_nonzero(self.pending_jump)
-        ) == 0
-        if not self.skip_still or still:
-            return self._profile(n, dt, still)
+        moving = np.count_nonzero(self.velocity)
+        commanded = np.count_nonzero(self.command)
+        still = not (moving or commanded or np.count_nonzero(self.pending_jump))
+        if self.skip_still and still:  # the model skips the drive: nothing moves
+            self.jumped = False
+            return self._zero_profile(n)
+        if not self.skip_still or still or moving == self.n or commanded == self.n:
+            return self._profile(n, dt, still)  # (no drive both still and commanded still)
         # the model skips its still drives: they keep their state (its signed zeros too)
         idle = (self.velocity == 0.0) & (self.command == 0.0) & (self.pending_jump == 0.0)
         if not np.count_nonzero(idle):
@@ -587,22 +598,22 @@ class DriveBatch:
     def _profile(self, n: int, dt: float, still: bool) -> tuple[_Array, _Array]:
         """:meth:`profile` of every drive (``still``: every one still, commanded still)."""
         spec = self.spec
-        jumps = np.zeros((n, self.n))
         rest: NDArray[np.bool_] | None = None  # drives left to advance substep by substep
         self.jumped = False
         if still:
             # every drive still and commanded to stay still: nothing moves
             if self.skip_still:
-                return jumps, np.zeros((n, self.n))
+                return np.zeros((n, self.n)), np.zeros((n, self.n))
             if not np.count_nonzero(np.signbit(self.velocity) | np.signbit(self.command)):
                 # every velocity and command +0.0: Drive.profile only adds +0.0 to
                 # the position (which makes a -0.0 one +0.0)
                 self.position = self.position + 0.0
-                return jumps, np.zeros((n, self.n))
+                return np.zeros((n, self.n)), np.zeros((n, self.n))
         if spec.time_constant == 0.0 and not spec.ideal and not np.count_nonzero(self.pending_jump):
             fast = self._limited_profile(n, dt)
             if fast is not None:
                 return fast
+        jumps = np.zeros((n, self.n))
         if n > 1 and spec.time_constant == 0.0:
             x0, v0 = self.position, self.velocity
             cmd = self._effective_command(x0, self.command)
