@@ -515,15 +515,10 @@ class TowerCraneVectorEnv(CraneVectorEnv):
 
     def _after_physics(self) -> None:
         phys = self.physics
-        self._swing_state = radial, tangential, radial_rate, tangential_rate = (
-            phys.jib_frame_swing()
-        )
-        # both swings of every crane in one call, shape (2, n)
+        angles, rates = phys.jib_frame_swing()  # shape (2, n) each: radial, tangential
+        self._swing_state = (angles[0], angles[1], rates[0], rates[1])
         self._amplitudes = swing_amplitudes(
-            np.array([radial, tangential]),
-            np.array([radial_rate, tangential_rate]),
-            phys.drives[4].position,
-            self.config.gravity,
+            angles, rates, phys.drives[4].position, self.config.gravity
         )
 
     def _observation_columns(self) -> list[Any]:
@@ -532,10 +527,10 @@ class TowerCraneVectorEnv(CraneVectorEnv):
         cols: list[Any] = []
         for j in range(5):
             cols += [tg[j] - d[j].position, d[j].velocity, rf[j]]
-        psi, r, ln = d[2].position, d[3].position, d[4].position
+        r, ln = d[3].position, d[4].position
         t0 = self._time
         cols += [
-            *self._swing_state, np.cos(psi), np.sin(psi), r, ln,
+            *self._swing_state, *self.physics.slew_cos_sin(), r, ln,
             t0, np.maximum(self._reference_duration - t0, 0.0),
         ]  # fmt: skip
         cols += list(self._last_action)

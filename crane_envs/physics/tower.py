@@ -278,25 +278,39 @@ def relative_height(dx: Any, dy: Any, wx: Any, wy: Any, ln: Any, lr: Any, sqrt: 
     return dz, (ln * lr - (dx * wx + dy * wy)) / dz
 
 
-def jib_frame(
-    relative: tuple[Any, ...], psi: Any, w: Any, cos: Any, sin: Any, atan2: Any
-) -> tuple[Any, Any, Any, Any]:
-    """Radial and tangential swing angles (rad) and rates seen from the jib (rad/s).
+def jib_components(relative: tuple[Any, ...], c: Any, s: Any, w: Any) -> tuple[Any, ...]:
+    """Return the payload's offset along and across the jib, their rates, and its depth.
 
-    ``relative`` is :meth:`TowerCraneModel.relative_state`'s result, ``psi``
-    and ``w`` the slew angle and rate.
+    ``relative`` is :meth:`TowerCraneModel.relative_state`'s result, ``c, s``
+    the cosine and sine of the slew angle and ``w`` its rate. Returns ``(a,
+    b, a_dot, b_dot, h, h_dot)``: the offset along the jib (``e_r``) and
+    across it (``e_t``, m), their rates in the jib's frame (m/s), and the
+    payload's depth below the suspension point and its rate.
     """
     dx, dy, dz, wx, wy, dzd = relative
-    c, s = cos(psi), sin(psi)
     a = dx * c + dy * s  # d . e_r
     b = -dx * s + dy * c  # d . e_t
     ad = wx * c + wy * s + w * b
     bd = -wx * s + wy * c - w * a
-    h, hd = -dz, -dzd
-    radial = atan2(a, h)
-    tangential = atan2(b, h)
-    radial_rate = (ad * h - a * hd) / (a * a + h * h)
-    tangential_rate = (bd * h - b * hd) / (b * b + h * h)
+    return a, b, ad, bd, -dz, -dzd
+
+
+def swing_angle_rate(a: Any, a_dot: Any, h: Any, h_dot: Any, atan2: Any) -> tuple[Any, Any]:
+    """Swing angle ``atan2(a, h)`` (rad) of an offset ``a`` at depth ``h``, and its rate (rad/s)."""
+    return atan2(a, h), (a_dot * h - a * h_dot) / (a * a + h * h)
+
+
+def jib_frame(
+    relative: tuple[Any, ...], c: Any, s: Any, w: Any, atan2: Any
+) -> tuple[Any, Any, Any, Any]:
+    """Radial and tangential swing angles (rad) and rates seen from the jib (rad/s).
+
+    The arguments as for :func:`jib_components`; returns ``(radial,
+    tangential, radial_rate, tangential_rate)``.
+    """
+    a, b, ad, bd, h, hd = jib_components(relative, c, s, w)
+    radial, radial_rate = swing_angle_rate(a, ad, h, hd, atan2)
+    tangential, tangential_rate = swing_angle_rate(b, bd, h, hd, atan2)
     return radial, tangential, radial_rate, tangential_rate
 
 
@@ -465,8 +479,9 @@ class TowerCraneModel:
     def jib_frame_swing(self) -> tuple[float, float, float, float]:
         """Radial and tangential swing angles (rad) and their rates seen from the jib (rad/s)."""
         slew = self.drives["slew"]
+        psi = slew.position
         return jib_frame(
-            self.relative_state(), slew.position, slew.velocity, math.cos, math.sin, math.atan2
+            self.relative_state(), math.cos(psi), math.sin(psi), slew.velocity, math.atan2
         )
 
     def swing_angle(self) -> float:
@@ -717,6 +732,7 @@ class TowerCraneBatch:
         self._last_a: Any = np.zeros((2, n))
         self._relative = np.zeros((6, n))
         self._suspension = np.zeros((2, n))
+        self._trig: tuple[np.ndarray, np.ndarray] | None = None
 
     def load(self, i: int, model: TowerCraneModel) -> None:
         """Give crane ``i`` the state of ``model`` (a freshly built crane, never stepped)."""
@@ -731,6 +747,7 @@ class TowerCraneBatch:
         self._has_end[i] = False
         self._relative[:, i] = model.relative_state()
         self._suspension[:, i] = model.suspension()
+        self._trig = None
 
     # ------------------------------------------------------------------ state
     def relative_state(self) -> np.ndarray:
@@ -741,12 +758,22 @@ class TowerCraneBatch:
         """Horizontal position of each suspension point (m), shape (2, n)."""
         return self._suspension
 
-    def jib_frame_swing(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """Radial and tangential swing angles and rates (as the single model's)."""
-        slew = self.drives[2]
-        return jib_frame(
-            tuple(self._relative), slew.position, slew.velocity, np.cos, np.sin, atan2_array
-        )
+    def slew_cos_sin(self) -> tuple[np.ndarray, np.ndarray]:
+        """Cosine and sine of each jib's slew angle (computed once per step)."""
+        if self._trig is None:
+            psi = self.drives[2].position
+            self._trig = (np.cos(psi), np.sin(psi))
+        return self._trig
+
+    def jib_frame_swing(self) -> tuple[np.ndarray, np.ndarray]:
+        """Radial and tangential swing angles and their rates (as the single model's).
+
+        Returns ``(angles, rates)``, shape ``(2, n)`` each: radial first,
+        both swings of every crane through :func:`swing_angle_rate` at once.
+        """
+        c, s = self.slew_cos_sin()
+        a, b, ad, bd, h, hd = jib_components(tuple(self._relative), c, s, self.drives[2].velocity)
+        return swing_angle_rate(np.array([a, b]), np.array([ad, bd]), h, hd, atan2_array)
 
     def drives_still(self) -> np.ndarray:
         """Whether every drive of each crane is still."""
@@ -798,7 +825,9 @@ class TowerCraneBatch:
         # the drive coordinates at the start (the profiles replace the drives' arrays)
         q = np.array([d.position for d in drives])
         w = np.array([d.velocity for d in drives])
+        c, s = self.slew_cos_sin()
         profiles = [d.profile(n, dt) for d in drives]
+        self._trig = None  # (the profiles moved the drives)
         frozen = self.out_of_reach.copy()  # cranes no longer integrated
         p, v = sp.position, sp.velocity
         px, py, vx, vy = p[:, 0].copy(), p[:, 1].copy(), v[:, 0].copy(), v[:, 1].copy()
@@ -806,7 +835,6 @@ class TowerCraneBatch:
         end = tuple(self._end)
         last_a = (self._last_a[0], self._last_a[1])
         has_end = self._has_end
-        c, s = np.cos(q[2]), np.sin(q[2])
         i = 0
         if not any(d.jumped for d in drives) and has_end.all() and not np.count_nonzero(frozen):
             while i < n:
