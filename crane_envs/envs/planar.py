@@ -14,6 +14,7 @@ from crane_envs.metrics import swing_amplitude_scalar, swing_cosine
 from crane_envs.modal import ModalModel
 from crane_envs.physics.checks import MAX_POSITION, interval, real
 from crane_envs.physics.drives import drive_spec
+from crane_envs.physics.fastnp import all_true, count_nonzero
 from crane_envs.physics.planar import (
     PlanarCraneBatch,
     PlanarCraneConfig,
@@ -435,7 +436,7 @@ def swing_amplitudes(theta: np.ndarray, theta_dot: np.ndarray, length: Any, g: f
     (k swings of each crane, one call); ``length`` (m) broadcasts against them.
     """
     c = swing_cosine(np.cos(theta), theta_dot, length, g)
-    if c.min() > -1.0 and c.max() < 1.0:  # the common case: no branch of the scalar's taken
+    if all_true(np.abs(c) < 1.0):  # the common case (-1 < c < 1): no branch of the scalar's
         return acos_array(c)
     acos = acos_array(np.minimum(np.maximum(c, -1.0), 1.0))
     return np.where(c <= -1.0, math.pi, np.where(c < 1.0, acos, 0.0))
@@ -519,7 +520,7 @@ class PlanarCraneVectorEnv(CraneVectorEnv):
         lo, hi = self.config.rail_limits
         rail = (sx < lo) | (sx > hi)  # not lo <= sx <= hi (sx is finite)
         terminated = over | rail
-        if not np.count_nonzero(terminated):
+        if not count_nonzero(terminated):
             return terminated, None
         reasons: list[str | None] = [
             "swing_limit" if o else ("rail_end" if r else None)

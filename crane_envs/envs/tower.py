@@ -15,6 +15,7 @@ from crane_envs.metrics import swing_amplitude_scalar
 from crane_envs.modal import ModalModel
 from crane_envs.physics.checks import MAX_POSITION, real
 from crane_envs.physics.drives import drive_spec
+from crane_envs.physics.fastnp import count_nonzero
 from crane_envs.physics.tower import INPUTS, TowerCraneBatch, TowerCraneConfig, TowerCraneModel
 
 __all__ = ["TowerCraneEnv", "TowerCraneVectorEnv"]
@@ -552,7 +553,7 @@ class TowerCraneVectorEnv(CraneVectorEnv):
         bx, by = phys.drives[0].position, phys.drives[1].position
         outside = (bx < lo) | (bx > hi) | (by < lo) | (by > hi)
         terminated = out | outside
-        if not np.count_nonzero(terminated):
+        if not count_nonzero(terminated):
             return terminated, None
         reasons: list[str | None] = [
             "swing_limit" if o else ("workspace_end" if w else None)

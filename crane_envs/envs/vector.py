@@ -39,6 +39,7 @@ from numpy.typing import NDArray
 
 from crane_envs.envs.base import CraneEnv, real_array
 from crane_envs.metrics import episode_metrics
+from crane_envs.physics.fastnp import all_true, count_nonzero
 
 __all__ = ["CraneVectorEnv"]
 
@@ -251,10 +252,9 @@ class CraneVectorEnv(VectorEnv):
             raise RuntimeError("call reset() before step()")
         a = self._check_actions(actions)
         resetting = self._autoreset
-        some_reset = bool(np.count_nonzero(resetting))
-        lo, hi = float(a.min()), float(a.max())  # NaN if any action is NaN
-        in_range = lo >= -1.0 and hi <= 1.0  # the common case: nothing to clip
-        if not (in_range or (math.isfinite(lo) and math.isfinite(hi))):
+        some_reset = bool(count_nonzero(resetting))
+        in_range = all_true(np.abs(a) <= 1.0)  # the common case: nothing to clip (not NaN)
+        if not in_range and not all_true(np.isfinite(a)):
             finite = np.isfinite(a).all(axis=1)
             bad = np.flatnonzero(~finite & ~resetting)
             if bad.size:
@@ -307,7 +307,9 @@ class CraneVectorEnv(VectorEnv):
             overlap = np.minimum(t1, self._ref_duration) - time  # time >= 0: max(t0, 0) is t0
             self._ref_now = np.where(overlap > 0.0, self._ref_velocity * overlap / (t1 - time), 0.0)
         # one cast of every column (float64 to float32, as the single env's np.array)
-        obs: Any = np.array(self._observation_columns(), dtype=np.float32).T
+        cols = self._observation_columns()
+        obs: Any = np.concatenate(cols, dtype=np.float32, casting="same_kind")
+        obs = obs.reshape(len(cols), self.num_envs).T
         amp = self._swing()
         err = self._position_error()
         dt = self.control_dt
@@ -319,10 +321,10 @@ class CraneVectorEnv(VectorEnv):
         reward = r_swing + r_position + r_effort
         terminated, reasons = self._termination()
         truncated = time >= self.episode_duration - 1e-9
-        if np.count_nonzero(truncated) and reasons is not None:
+        if count_nonzero(truncated) and reasons is not None:
             truncated &= ~terminated
         at_rest = time >= self._reference_duration
-        if np.count_nonzero(at_rest):
+        if count_nonzero(at_rest):
             at_rest &= phys.drives_still()
         # this step's row of each crane's episode history (one row for all when every
         # crane is as far into its episode as the others: no fancy indexing)
@@ -354,7 +356,7 @@ class CraneVectorEnv(VectorEnv):
             truncated = truncated & stepped
             ended = ended & stepped
         self._obs = obs
-        if not np.isfinite(obs).all():  # pragma: no cover - guarded by the physics tests
+        if not all_true(np.isfinite(obs)):  # pragma: no cover - guarded by the physics tests
             bad = np.flatnonzero(~np.isfinite(obs).all(axis=1)).tolist()
             raise RuntimeError(
                 f"non-finite observation in envs {bad}; the simulation diverged "
@@ -384,10 +386,11 @@ class CraneVectorEnv(VectorEnv):
         """Return the infos of a step in ``SyncVectorEnv``'s layout (stepped envs, then resets)."""
         infos: dict[str, Any] = {}
         if resetting is None:
-            stepped = np.ones(self.num_envs, dtype=bool)
+            stepped = np.empty(self.num_envs, dtype=bool)
+            stepped.fill(True)
         else:
             stepped = ~resetting
-        if np.count_nonzero(stepped):
+        if count_nonzero(stepped):
             masked = resetting is not None
 
             def keep(x: _FloatArray) -> _FloatArray:
@@ -405,7 +408,7 @@ class CraneVectorEnv(VectorEnv):
             for key, values in extra.items():
                 infos[key] = keep(values)
                 infos[f"_{key}"] = stepped
-            if np.count_nonzero(terminated) or np.count_nonzero(ended):
+            if count_nonzero(terminated) or count_nonzero(ended):
                 for i in np.flatnonzero(ended).tolist():
                     env_info: dict[str, Any] = {}
                     reason = reasons[i] if (reasons is not None and terminated[i]) else None

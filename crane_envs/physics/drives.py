@@ -28,6 +28,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from crane_envs.physics.checks import ACCELERATION_RANGE, SPEED_RANGE, flag, real
+from crane_envs.physics.fastnp import all_true, count_nonzero
 
 __all__ = ["Drive", "DriveBatch", "DriveSpec", "all_still", "drive_spec"]
 
@@ -399,7 +400,7 @@ class DriveBatch:
 
     def still(self) -> NDArray[np.bool_]:
         """Whether each drive's velocity is zero with no end-stop jump pending."""
-        if not np.count_nonzero(self.pending_jump):
+        if not count_nonzero(self.pending_jump):
             return self.velocity == 0.0
         return (self.velocity == 0.0) & (self.pending_jump == 0.0)
 
@@ -436,7 +437,7 @@ class DriveBatch:
         pending = np.zeros_like(v0)
         if self._bounded:
             out = (x > self.upper) | (x < self.lower)
-            if np.count_nonzero(out):
+            if count_nonzero(out):
                 acc = np.where(out, 0.0, acc)
                 x = np.where(x > self.upper, self.upper, np.where(x < self.lower, self.lower, x))
                 pending = np.where(out, -v0, 0.0)
@@ -451,9 +452,8 @@ class DriveBatch:
     def _in_limits(self, x: _Array) -> bool:
         """Whether every position ``x`` lies within the limits (False for a NaN)."""
         if self._bounded:
-            return bool(self.lower <= x.min()) and bool(x.max() <= self.upper)
-        low = x.min()
-        return bool(low == low)  # not NaN (as Python's chained comparison with infinities)
+            return all_true((x >= self.lower) & (x <= self.upper))
+        return all_true(x == x)  # not NaN (as Python's chained comparison with infinities)
 
     def _scalar_profile(self, i: int, n: int, dt: float) -> tuple[list[float], list[float]]:
         """Run :meth:`Drive.profile` on drive ``i`` alone (the scalar model itself)."""
@@ -478,7 +478,7 @@ class DriveBatch:
         takes its general path.
         """
         x0, v0, cmd = self.position, self.velocity, self.command
-        if self._bounded and not (x0.min() > self.lower and x0.max() < self.upper):
+        if self._bounded and not all_true((x0 > self.lower) & (x0 < self.upper)):
             return None  # a command may be blocked by an end stop
         amax = self.spec.max_acceleration
         dv_max = amax * dt
@@ -509,9 +509,9 @@ class DriveBatch:
         v1 = v0 + np.copysign(amax * n * dt, gap)
         acc_row: Any = a_max
         scalar: list[int] = []
-        if steps.min() < n:  # some drives cruise (v0 == cmd) or reach cmd within the step
+        if count_nonzero(steps < n):  # some drives cruise (v0 == cmd) or reach cmd within the step
             flat = gap == 0.0
-            if np.count_nonzero(flat):
+            if count_nonzero(flat):
                 x = np.where(flat, cruise_position(x0, cmd, n, dt), x)
                 v1 = np.where(flat, cmd, v1)
                 acc_row = np.where(flat, 0.0, a_max)
@@ -573,9 +573,9 @@ class DriveBatch:
         ``skip_still``, nothing for a drive still and commanded still).
         :attr:`jumped` tells whether any jump is nonzero.
         """
-        moving = np.count_nonzero(self.velocity)
-        commanded = np.count_nonzero(self.command)
-        still = not (moving or commanded or np.count_nonzero(self.pending_jump))
+        moving = count_nonzero(self.velocity)
+        commanded = count_nonzero(self.command)
+        still = not (moving or commanded or count_nonzero(self.pending_jump))
         if self.skip_still and still:  # the model skips the drive: nothing moves
             self.jumped = False
             return self._zero_profile(n)
@@ -583,7 +583,7 @@ class DriveBatch:
             return self._profile(n, dt, still)  # (no drive both still and commanded still)
         # the model skips its still drives: they keep their state (its signed zeros too)
         idle = (self.velocity == 0.0) & (self.command == 0.0) & (self.pending_jump == 0.0)
-        if not np.count_nonzero(idle):
+        if not count_nonzero(idle):
             return self._profile(n, dt, still)
         kept = (self.position.copy(), self.velocity.copy(), self.velocity_variation.copy())
         jumps, accels = self._profile(n, dt, still)
@@ -604,12 +604,12 @@ class DriveBatch:
             # every drive still and commanded to stay still: nothing moves
             if self.skip_still:
                 return np.zeros((n, self.n)), np.zeros((n, self.n))
-            if not np.count_nonzero(np.signbit(self.velocity) | np.signbit(self.command)):
+            if not count_nonzero(np.signbit(self.velocity) | np.signbit(self.command)):
                 # every velocity and command +0.0: Drive.profile only adds +0.0 to
                 # the position (which makes a -0.0 one +0.0)
                 self.position = self.position + 0.0
                 return np.zeros((n, self.n)), np.zeros((n, self.n))
-        if spec.time_constant == 0.0 and not spec.ideal and not np.count_nonzero(self.pending_jump):
+        if spec.time_constant == 0.0 and not spec.ideal and not count_nonzero(self.pending_jump):
             fast = self._limited_profile(n, dt)
             if fast is not None:
                 return fast
@@ -625,7 +625,7 @@ class DriveBatch:
                 else:
                     gap = cmd - v0
                     flat = gap == 0.0  # v0 == cmd
-                    any_flat = bool(np.count_nonzero(flat))
+                    any_flat = bool(count_nonzero(flat))
                     # the sign of gap where it is nonzero (flat drives do not use it)
                     a_max = np.copysign(spec.max_acceleration, gap)
                     k = (np.abs(gap) / (spec.max_acceleration * dt)).astype(np.int64)
@@ -638,7 +638,7 @@ class DriveBatch:
                         x = np.where(flat, cruise_position(x0, cmd, n, dt), x)
                         v1 = np.where(flat, cmd, v1)
                         acc_rows = np.where(flat, 0.0, a_max)
-                    if not full.all():
+                    if not all_true(full):
                         partial = (gap - a_max * k * dt) / dt
                         x = np.where(full, x, ramp_cruise_position(x0, v0, a_max, k, n, cmd, dt))
                         v1 = np.where(full, v1, cmd)
@@ -650,9 +650,9 @@ class DriveBatch:
                     ok = (self.lower <= x) & (x <= self.upper)
                 else:
                     ok = x == x  # not NaN (as Python's chained comparison with infinities)
-                if np.count_nonzero(self.pending_jump):
+                if count_nonzero(self.pending_jump):
                     ok &= self.pending_jump == 0.0
-            all_ok = bool(ok.all())
+            all_ok = all_true(ok)
             if spec.ideal:
                 jumps[0] = cmd - v0 if all_ok else np.where(ok, cmd - v0, 0.0)
                 self.jumped = True
@@ -688,10 +688,10 @@ def all_still(drives: list[DriveBatch]) -> NDArray[np.bool_]:
     """Whether every one of ``drives`` (of the same cranes) is still, crane by crane."""
     if len(drives) == 1:
         return drives[0].still()
-    if any(np.count_nonzero(d.pending_jump) for d in drives):
+    if any(count_nonzero(d.pending_jump) for d in drives):
         still = drives[0].still()
         for d in drives[1:]:
             still &= d.still()
         return still
-    moving = np.array([d.velocity for d in drives]).any(axis=0)
+    moving = np.logical_or.reduce([d.velocity for d in drives], axis=0)
     return np.logical_not(moving)

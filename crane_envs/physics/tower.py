@@ -85,6 +85,7 @@ from crane_envs.physics.checks import (
 )
 from crane_envs.physics.chipmunk import RawSpace
 from crane_envs.physics.drives import Drive, DriveBatch, DriveSpec, all_still
+from crane_envs.physics.fastnp import all_true, count_nonzero
 from crane_envs.physics.planar import GRAVITY, atan2_array
 
 __all__ = ["TowerCraneBatch", "TowerCraneConfig", "TowerCraneModel"]
@@ -251,6 +252,20 @@ def tension_acceleration(
         ax = ax - cd * (wx - lr * dx / ln)
         ay = ay - cd * (wy - lr * dy / ln)
     return ax, ay
+
+
+def tension_change(dx: Any, dy: Any, d_acc: Any, c: Any, s: Any, r: Any, ln: Any) -> Any:
+    r"""Return the change of the tension per unit mass (m/s^2) as the drive accelerations change.
+
+    Same state, drive accelerations changed by ``d_acc`` (``INPUTS`` order):
+    only the tension's :math:`-(d \cdot \ddot S + l \ddot l)` part changes.
+    ``(dx, dy)`` is the payload's offset from the suspension point, ``c, s``
+    the slew angle's cosine and sine, ``r`` the radius and ``ln`` the length.
+    """
+    d_bx, d_by, d_ps, d_r, d_l = d_acc
+    dsax = d_bx + d_r * c - r * d_ps * s
+    dsay = d_by + d_r * s + r * d_ps * c
+    return -(dx * dsax + dy * dsay + ln * d_l) / ln
 
 
 def cable_impulse(
@@ -600,13 +615,11 @@ class TowerCraneModel:
                 # same state, new drive accelerations: only the tension's
                 # -(d . S'' + l l'') part changes, so correct the last acceleration
                 a_bx0, a_by0, a_ps0, a_r0, a_l0 = last_acc_in
-                d_bx, d_by, d_ps, d_r, d_l = (
+                d_acc = (
                     abx[i] - a_bx0, aby[i] - a_by0, aps[i] - a_ps0, ar[i] - a_r0, al[i] - a_l0
                 )  # fmt: skip
-                dsax = d_bx + d_r * c - r * d_ps * s
-                dsay = d_by + d_r * s + r * d_ps * c
                 dx, dy = px - end[0], py - end[1]
-                dtm = -(dx * dsax + dy * dsay + ln * d_l) / ln
+                dtm = tension_change(dx, dy, d_acc, c, s, r, ln)
                 a0 = (last_a[0] - dtm * dx / ln, last_a[1] - dtm * dy / ln)
             else:
                 a0 = last_a
@@ -802,7 +815,7 @@ class TowerCraneBatch:
         dx, dy, wx, wy = px - sx, py - sy, vx - svx, vy - svy
         rho2 = dx * dx + dy * dy
         out = rho2 >= (ln * _SIN_MAX) ** 2
-        if np.count_nonzero(out):
+        if count_nonzero(out):
             rho2 = np.where(out, 0.0, rho2)
         ax, ay = tension_acceleration(
             dx, dy, wx, wy, rho2, kin, self.config.damping_ratio, self._g, np.sqrt
@@ -829,31 +842,32 @@ class TowerCraneBatch:
         profiles = [d.profile(n, dt) for d in drives]
         self._trig = None  # (the profiles moved the drives)
         frozen = self.out_of_reach.copy()  # cranes no longer integrated
-        p, v = sp.position, sp.velocity
-        px, py, vx, vy = p[:, 0].copy(), p[:, 1].copy(), v[:, 0].copy(), v[:, 1].copy()
+        # the payloads' positions and velocities, shape (2, n) each: x, y
+        pos, vel = sp.position.T.copy(), sp.velocity.T.copy()
         last_acc = self._last_acc
         end = tuple(self._end)
-        last_a = (self._last_a[0], self._last_a[1])
+        last_a = self._last_a
         has_end = self._has_end
         i = 0
-        if not any(d.jumped for d in drives) and has_end.all() and not np.count_nonzero(frozen):
+        if not any(d.jumped for d in drives) and all_true(has_end) and not count_nonzero(frozen):
             while i < n:
                 acc = np.array([pr[1][i] for pr in profiles])
-                result = self._smooth_substep(
-                    q, w, acc, px, py, vx, vy, last_acc, end, last_a, c, s
-                )
+                result = self._smooth_substep(q, w, acc, pos, vel, last_acc, end, last_a, c, s)
                 if result is None:  # a swing leaves the reach: the masked path takes over
                     break
-                q, w, px, py, vx, vy, end, last_a, c, s = result
+                q, w, pos, vel, end, last_a, c, s = result
                 last_acc = acc
                 i += 1
+        px, py, vx, vy = pos[0], pos[1], vel[0], vel[1]
         if i < n:
             state = (
-                *q, *w, px, py, vx, vy, c, s, last_acc, end, last_a, has_end.copy(), frozen,
+                *q, *w, px, py, vx, vy, c, s, last_acc, end, (last_a[0], last_a[1]),
+                has_end.copy(), frozen,
             )  # fmt: skip
             px, py, vx, vy, last_acc, end, last_a, has_end, frozen = self._general_substeps(
                 i, n, state, profiles
             )
+            last_a = np.array(last_a)
         sp.mark_stepped(dt)
         self._end = end
         self._last_acc = np.asarray(last_acc)
@@ -863,7 +877,7 @@ class TowerCraneBatch:
         sx, sy, svx, svy = end[0], end[1], end[2], end[3]
         lnv, lrv = end[6], end[7]
         dx, dy, wx, wy = px - sx, py - sy, vx - svx, vy - svy
-        if np.count_nonzero(frozen):
+        if count_nonzero(frozen):
             d0, d1, d2, d3, d4 = drives
             cs = frozen
             psi, rr = d2.position, d3.position
@@ -888,30 +902,27 @@ class TowerCraneBatch:
         self._suspension = np.array([sx, sy])
 
     def _smooth_substep(
-        self, q: np.ndarray, w: np.ndarray, acc: np.ndarray, px: Any, py: Any, vx: Any, vy: Any,
-        last_acc: np.ndarray, end: tuple[Any, ...], last_a: tuple[Any, Any], c: Any, s: Any,
+        self, q: np.ndarray, w: np.ndarray, acc: np.ndarray, pos: np.ndarray, vel: np.ndarray,
+        last_acc: np.ndarray, end: tuple[Any, ...], last_a: np.ndarray, c: Any, s: Any,
     ) -> tuple[Any, ...] | None:  # fmt: skip
         """One substep of every crane when none jumps, starts afresh or is out of reach.
 
         ``q``, ``w`` and ``acc`` are the drive coordinates, rates and
-        accelerations, shape ``(5, n)`` in ``INPUTS`` order; the rest as in
-        :meth:`_general_substeps`. Returns the new ``(q, w, px, py, vx, vy,
-        end, last_a, c, s)``, or None (with nothing changed) if a swing would
-        leave the cable's reach.
+        accelerations, shape ``(5, n)`` in ``INPUTS`` order; ``pos``, ``vel``
+        and ``last_a`` the payloads' position, velocity and last acceleration,
+        shape ``(2, n)`` (x, y); the rest as in :meth:`_general_substeps`.
+        Returns the new ``(q, w, pos, vel, end, last_a, c, s)``, or None (with
+        nothing changed) if a swing would leave the cable's reach.
         """
         dt = self.dt
-        a0x, a0y = last_a
-        changed = (acc != last_acc).any(axis=0)
-        if np.count_nonzero(changed):
+        a0 = last_a
+        changed = np.logical_or.reduce(acc != last_acc, axis=0)
+        if count_nonzero(changed):
             # same state, new drive accelerations: correct the last acceleration
-            d_bx, d_by, d_ps, d_r, d_l = acc - last_acc
-            r, ln = q[3], q[4]
-            dsax = d_bx + d_r * c - r * d_ps * s
-            dsay = d_by + d_r * s + r * d_ps * c
-            dx, dy = px - end[0], py - end[1]
-            dtm = -(dx * dsax + dy * dsay + ln * d_l) / ln
-            a0x = np.where(changed, a0x - dtm * dx / ln, a0x)
-            a0y = np.where(changed, a0y - dtm * dy / ln, a0y)
+            ln = q[4]
+            offset = np.array([pos[0] - end[0], pos[1] - end[1]])
+            dtm = tension_change(offset[0], offset[1], acc - last_acc, c, s, q[3], ln)
+            a0 = np.where(changed, a0 - dtm * offset / ln, a0)
         # advance the drives' coordinates to the end of the substep
         q = q + (w + 0.5 * acc * dt) * dt
         w = w + acc * dt
@@ -919,22 +930,19 @@ class TowerCraneBatch:
         bvx, bvy, pw, rd, lr = w
         c, s = np.cos(ps), np.sin(ps)
         new_end = suspension_kinematics(bx, by, bvx, bvy, ps, pw, r, rd, ln, lr, tuple(acc), c, s)
-        half_x, half_y = 0.5 * a0x * dt, 0.5 * a0y * dt
-        hx, hy = vx + half_x, vy + half_y
-        nx, ny = px + hx * dt, py + hy * dt
-        a1x, a1y, out = self._accel(nx, ny, hx + half_x, hy + half_y, new_end)
-        if np.count_nonzero(out):
+        half = 0.5 * a0 * dt
+        h = vel + half
+        new_pos = pos + h * dt
+        hv = h + half
+        a1x, a1y, out = self._accel(new_pos[0], new_pos[1], hv[0], hv[1], new_end)
+        if count_nonzero(out):
             return None
         sp = self.space
-        sp.velocity[:, 0] = hx
-        sp.velocity[:, 1] = hy
-        half_m = 0.5 * self.config.payload_mass
-        np.multiply(half_m, a1x, out=sp.force[:, 0])
-        np.multiply(half_m, a1y, out=sp.force[:, 1])
+        a1 = np.array([a1x, a1y])
+        sp.velocity[:] = h.T
+        np.multiply(0.5 * self.config.payload_mass, a1.T, out=sp.force)
         _space_step(sp._space, dt)
-        p, v = sp.position, sp.velocity
-        px, py, vx, vy = p[:, 0].copy(), p[:, 1].copy(), v[:, 0].copy(), v[:, 1].copy()
-        return q, w, px, py, vx, vy, new_end, (a1x, a1y), c, s
+        return q, w, sp.position.T.copy(), sp.velocity.T.copy(), new_end, a1, c, s
 
     def _general_substeps(
         self, i0: int, n: int, state: tuple[Any, ...], profiles: list[tuple[Any, Any]]
@@ -964,7 +972,7 @@ class TowerCraneBatch:
             if any_jump:
                 for j in jumps:
                     jumped |= j != 0.0
-            if np.count_nonzero(jumped):
+            if count_nonzero(jumped):
                 j0, j1, j2, j3, j4 = jumps
                 svx0 = bvx + rd * c - r * pw * s
                 svy0 = bvy + rd * s + r * pw * c
@@ -984,18 +992,16 @@ class TowerCraneBatch:
             changed &= ~fresh
             a0x, a0y = last_a
             out = np.zeros(self.n, dtype=bool)
-            if np.count_nonzero(fresh):
+            if count_nonzero(fresh):
                 kin = suspension_kinematics(bx, by, bvx, bvy, ps, pw, r, rd, ln, lr, acc_in, c, s)
                 fx, fy, out0 = self._accel(px, py, vx, vy, kin)
                 a0x, a0y = np.where(fresh, fx, a0x), np.where(fresh, fy, a0y)
                 out |= fresh & out0
-            if np.count_nonzero(changed):
+            if count_nonzero(changed):
                 # same state, new drive accelerations: correct the last acceleration
-                d_bx, d_by, d_ps, d_r, d_l = (a - b for a, b in zip(acc_in, last_acc, strict=True))
-                dsax = d_bx + d_r * c - r * d_ps * s
-                dsay = d_by + d_r * s + r * d_ps * c
+                d_acc = [a - b for a, b in zip(acc_in, last_acc, strict=True)]
                 dx, dy = px - end[0], py - end[1]
-                dtm = -(dx * dsax + dy * dsay + ln * d_l) / ln
+                dtm = tension_change(dx, dy, d_acc, c, s, r, ln)
                 a0x = np.where(changed, last_a[0] - dtm * dx / ln, a0x)
                 a0y = np.where(changed, last_a[1] - dtm * dy / ln, a0y)
             # advance the drives' coordinates to the end of the substep
@@ -1017,14 +1023,14 @@ class TowerCraneBatch:
             newly = out & ~frozen
             frozen |= out
             live = ~frozen
-            if np.count_nonzero(newly):
+            if count_nonzero(newly):
                 self.out_of_reach |= newly
             keep_p, keep_v = p[frozen].copy(), v[frozen].copy()
             v[:, 0], v[:, 1] = hx, hy
             sp.force[:, 0] = 0.5 * m * a1x
             sp.force[:, 1] = 0.5 * m * a1y
             _space_step(sp._space, dt)
-            if np.count_nonzero(frozen):  # the single model stops integrating them
+            if count_nonzero(frozen):  # the single model stops integrating them
                 p[frozen], v[frozen] = keep_p, keep_v
                 sp.force[frozen] = 0.0
             px, py, vx, vy = p[:, 0].copy(), p[:, 1].copy(), v[:, 0].copy(), v[:, 1].copy()
