@@ -15,7 +15,7 @@ from typing import Any
 try:
     from numpy._core.multiarray import count_nonzero
 except ImportError:  # pragma: no cover - numpy < 2
-    from numpy.core.multiarray import count_nonzero
+    from numpy.core.multiarray import count_nonzero  # type: ignore[no-redef]
 
 __all__ = ["all_true", "count_nonzero"]
 
