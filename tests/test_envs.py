@@ -350,6 +350,29 @@ def test_info_holds_swing_amplitude_and_named_reward_terms():
 
 
 @pytest.mark.parametrize("env_class", [PlanarCraneEnv, TowerCraneEnv])
+def test_reward_terms_follow_the_env_cards_formula(env_class):
+    # -w_s A_deg^2 dt, -w_p e dt, -w_e |a_t - a_{t-1}|^2 from the info and the actions
+    weights = {"swing": 0.7, "position": 2.5, "effort": 0.3}
+    env = env_class(reward_weights=weights)
+    env.reset(seed=1)
+    rng = np.random.default_rng(2)
+    previous = np.zeros(env.action_space.shape)
+    for _ in range(60):
+        action = rng.uniform(-1.0, 1.0, env.action_space.shape).astype(np.float32)
+        _, reward, _, _, info = env.step(action)
+        terms = info["reward_terms"]
+        swing_deg = math.degrees(info["swing_amplitude"])
+        assert terms["swing"] == pytest.approx(-0.7 * swing_deg**2 * env.control_dt, rel=1e-12)
+        error = env.position_error()
+        assert terms["position"] == pytest.approx(-2.5 * error * env.control_dt, rel=1e-12)
+        change = action.astype(np.float64) - previous
+        assert terms["effort"] == pytest.approx(-0.3 * float(change @ change), rel=1e-12)
+        assert reward == pytest.approx(sum(terms.values()), rel=1e-12)
+        previous = action.astype(np.float64)
+    assert terms["swing"] < 0.0 and terms["position"] < 0.0
+
+
+@pytest.mark.parametrize("env_class", [PlanarCraneEnv, TowerCraneEnv])
 def test_env_card_has_the_fixed_sections(env_class):
     doc = env_class.__doc__
     for heading in (

@@ -110,6 +110,23 @@ def real_array(value: Any, shape: tuple[int, ...], expected: str) -> np.ndarray:
     raise ValueError(f"{expected}, got dtype {arr.dtype}: {value!r}")
 
 
+def reward_terms(
+    amplitude: Any, error: Any, effort: Any, neg_weights: tuple[Any, Any, Any], scale: Any, dt: Any
+) -> tuple[Any, Any, Any]:
+    """Return the reward's swing, position and effort terms (the env cards' Rewards).
+
+    ``amplitude``: swing amplitude (rad), ``error``: position error (m),
+    ``effort``: squared action change; ``neg_weights``: the negated weights of
+    swing, position and effort; ``scale``: rad to the swing term's unit (deg);
+    ``dt``: control step (s). Floats for the single env, arrays over the cranes
+    (and 0-d array constants) for the vector env: one formula, the same
+    result bit for bit.
+    """
+    neg_swing, neg_position, neg_effort = neg_weights
+    amp_deg = amplitude * scale
+    return neg_swing * amp_deg * amp_deg * dt, neg_position * error * dt, neg_effort * effort
+
+
 class CraneEnv(gym.Env):
     """Base class: template ``step``, action checks, raw reference and metrics.
 
@@ -202,6 +219,7 @@ class CraneEnv(gym.Env):
                 weights[k] = real(f"reward_weights[{k!r}]", v, 0.0, MAX_WEIGHT)
         self.reward_weights = weights
         self._weights = (weights["swing"], weights["position"], weights["effort"])
+        self._neg_weights = (-weights["swing"], -weights["position"], -weights["effort"])
         self.physics_dt = float(physics_dt)
         self.control_dt = float(control_dt)
         self.n_substeps = round(n_sub)
@@ -425,12 +443,9 @@ class CraneEnv(gym.Env):
         obs = self._observation()
         amp = self._swing()
         err = self._position_error()
-        dt = self.control_dt
-        w_swing, w_position, w_effort = self._weights
-        amp_deg = amp * self.SWING_REWARD_SCALE
-        r_swing = -w_swing * amp_deg * amp_deg * dt
-        r_position = -w_position * err * dt
-        r_effort = -w_effort * effort
+        r_swing, r_position, r_effort = reward_terms(
+            amp, err, effort, self._neg_weights, self.SWING_REWARD_SCALE, self.control_dt
+        )
         terms = {"swing": r_swing, "position": r_position, "effort": r_effort}
         reward = r_swing + r_position + r_effort
         reason = self._termination_reason()

@@ -37,9 +37,9 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 from numpy.typing import NDArray
 
-from crane_envs.envs.base import CraneEnv, real_array
+from crane_envs.envs.base import CraneEnv, real_array, reward_terms
 from crane_envs.metrics import episode_metrics
-from crane_envs.physics.fastnp import all_true, count_nonzero
+from crane_envs.physics.fastnp import all_true, count_nonzero, scalar
 
 __all__ = ["CraneVectorEnv"]
 
@@ -102,8 +102,12 @@ class CraneVectorEnv(VectorEnv):
         self.mode_names: tuple[str, ...] = e0.mode_names
         self._act_index = list(e0._act_index)
         self._max_speed = list(e0._max_speed)
-        self._weights = e0._weights
-        self._swing_scale = e0.SWING_REWARD_SCALE
+        # the step's constants as 0-d arrays (crane_envs.physics.fastnp.scalar)
+        self._dt0 = scalar(e0.control_dt)
+        nw = e0._neg_weights
+        self._neg_weights = (scalar(nw[0]), scalar(nw[1]), scalar(nw[2]))
+        self._swing_scale0 = scalar(e0.SWING_REWARD_SCALE)
+        self._max_speed0 = [scalar(v) for v in self._max_speed]
         self._settle_tolerance = e0.settle_tolerance
         n_in, n_act = len(self.input_names), len(self.actuated)
         self._n_act = n_act
@@ -281,7 +285,7 @@ class CraneVectorEnv(VectorEnv):
         last = self._last_action
         for j, idx in enumerate(self._act_index):
             cj = c[:, j]
-            np.multiply(cj, self._max_speed[idx], out=commands[idx])
+            np.multiply(cj, self._max_speed0[idx], out=commands[idx])
             d = cj - last[j]
             d *= d
             if effort is None:
@@ -293,7 +297,7 @@ class CraneVectorEnv(VectorEnv):
         phys.step(self.n_substeps)
         self._steps += 1
         steps = self._steps
-        self._time = time = steps * self.control_dt
+        self._time = time = steps * self._dt0
         self._last_action = c.T.copy()
         self._after_physics()
         # every crane as far into its episode as the others: one time for all
@@ -303,7 +307,7 @@ class CraneVectorEnv(VectorEnv):
         if earliest >= self._ref_end:  # every reference is over: no overlap
             self._ref_now = np.zeros_like(self._ref_velocity)
         else:
-            t1 = time + self.control_dt
+            t1 = time + self._dt0
             overlap = np.minimum(t1, self._ref_duration) - time  # time >= 0: max(t0, 0) is t0
             self._ref_now = np.where(overlap > 0.0, self._ref_velocity * overlap / (t1 - time), 0.0)
         # one cast of every column (float64 to float32, as the single env's np.array)
@@ -312,12 +316,9 @@ class CraneVectorEnv(VectorEnv):
         obs = obs.reshape(len(cols), self.num_envs).T
         amp = self._swing()
         err = self._position_error()
-        dt = self.control_dt
-        w_swing, w_position, w_effort = self._weights
-        amp_deg = amp * self._swing_scale
-        r_swing = -w_swing * amp_deg * amp_deg * dt
-        r_position = -w_position * err * dt
-        r_effort = -w_effort * effort
+        r_swing, r_position, r_effort = reward_terms(
+            amp, err, effort, self._neg_weights, self._swing_scale0, self._dt0
+        )
         reward = r_swing + r_position + r_effort
         terminated, reasons = self._termination()
         truncated = time >= self.episode_duration - 1e-9

@@ -735,8 +735,8 @@ class TowerCraneBatch:
         m = cfg.payload_mass
         moment = pymunk.moment_for_circle(m, 0.0, 0.05)
         self.space = RawSpace([m] * n, [moment] * n, [], (0.0, 0.0), 10, np.zeros((n, 2)))
-        speeds = [[d.spec.max_speed] for d in self.drives]
-        self._max_speeds = np.array(speeds)
+        # each drive's top speed for every crane, shape (5, n) (no broadcasting per step)
+        self._max_speeds = np.array([np.full(n, d.spec.max_speed) for d in self.drives])
         self._min_speeds = -self._max_speeds
         self.out_of_reach = np.zeros(n, dtype=bool)
         self._has_end = np.zeros(n, dtype=bool)
