@@ -382,6 +382,7 @@ class DriveBatch:
         self.jumped = False
         """Whether the last :meth:`profile` had a nonzero jump (an ideal drive, an end stop)."""
         self._zeros: dict[int, _Array] = {}
+        self._ones = np.ones(self.n)
         # a Drive of the same spec and limits, to run the scalar model on single cranes
         self._scalar = Drive(spec, min(max(0.0, self.lower), self.upper), self.lower, self.upper)
 
@@ -500,44 +501,48 @@ class DriveBatch:
         steps = np.abs(gap)
         steps /= dv_max  # k = int(steps) substeps at full acceleration
         # a full-acceleration ramp over all n substeps (k >= n): a_max = +-amax, and
-        # ramp_velocity / ramp_position's acceleration terms are +-constants
-        a_max = np.copysign(amax, gap)
+        # ramp_velocity / ramp_position's acceleration terms are +-constants (the
+        # sign of gap times each constant: copysign, exactly)
+        sign = np.copysign(self._ones, gap)
+        a_max = sign * amax
         x = v0 * n
-        x += np.copysign(0.5 * amax * n * n * dt, gap)
+        x += sign * (0.5 * amax * n * n * dt)
         x *= dt
         x += x0
-        v1 = v0 + np.copysign(amax * n * dt, gap)
+        v1 = v0 + sign * (amax * n * dt)
         acc_row: Any = a_max
         scalar: list[int] = []
-        if count_nonzero(steps < n):  # some drives cruise (v0 == cmd) or reach cmd within the step
+        short = steps < n
+        if count_nonzero(short):  # some drives cruise (v0 == cmd) or reach cmd within the step
             flat = gap == 0.0
             if count_nonzero(flat):
                 x = np.where(flat, cruise_position(x0, cmd, n, dt), x)
                 v1 = np.where(flat, cmd, v1)
                 acc_row = np.where(flat, 0.0, a_max)
-            scalar = np.flatnonzero((steps < n) & ~flat).tolist()
+                short &= ~flat
+            scalar = short.nonzero()[0].tolist()
         if not self._in_limits(x):
             if self._bounded:
                 out = (x < self.lower) | (x > self.upper)
             else:
                 out = x != x
-            scalar = sorted(set(scalar) | set(np.flatnonzero(out).tolist()))
+            scalar = sorted(set(scalar) | set(out.nonzero()[0].tolist()))
         accels = np.empty((n, self.n))
         accels[:] = acc_row
-        jumps = np.zeros((n, self.n))
+        jumps = self._zero_profile(n)[0]  # (copied before a scalar profile writes to it)
         if scalar:
             # the drives reaching their command within the step: Drive.profile's closed
             # form (ramp_to_command) on each, unless it would pass an end stop
-            x0l, v0l, cmdl = x0.tolist(), v0.tolist(), cmd.tolist()
             lo, hi = self.lower, self.upper
             rest = []
             for i in scalar:
-                if v0l[i] == cmdl[i]:  # cruising (at an end stop's reach): Drive.profile
+                x0i, v0i, cmdi = float(x0[i]), float(v0[i]), float(cmd[i])
+                if v0i == cmdi:  # cruising (at an end stop's reach): Drive.profile
                     rest.append(i)
                     continue
-                _, k, partial, xi, _ = ramp_to_command(x0l[i], v0l[i], cmdl[i], amax, n, dt)
+                _, k, partial, xi, _ = ramp_to_command(x0i, v0i, cmdi, amax, n, dt)
                 if k < n and lo <= xi <= hi:
-                    x[i], v1[i] = xi, cmdl[i]
+                    x[i], v1[i] = xi, cmdi
                     accels[k, i] = partial  # (a_max before it, as filled)
                     accels[k + 1 :, i] = 0.0
                 else:
@@ -546,6 +551,7 @@ class DriveBatch:
         variation = self.velocity_variation + np.abs(v1 - v0)
         if scalar:
             d = self._scalar
+            jumps = jumps.copy()
             for i in scalar:
                 j, a = self._scalar_profile(i, n, dt)
                 x[i], v1[i], variation[i] = d.position, d.velocity, d.velocity_variation
@@ -591,7 +597,8 @@ class DriveBatch:
         self.velocity = np.where(idle, kept[1], self.velocity)
         self.velocity_variation = np.where(idle, kept[2], self.velocity_variation)
         self.pending_jump[idle] = 0.0
-        jumps[:, idle] = 0.0
+        if jumps.flags.writeable:  # (not the shared zero profile, zero already)
+            jumps[:, idle] = 0.0
         accels[:, idle] = 0.0
         return jumps, accels
 
