@@ -305,7 +305,7 @@ class CraneVectorEnv(VectorEnv):
         # the raw reference over the coming control step (PulseReference.mean_velocity)
         earliest = float(time[0]) if aligned else float(time.min())
         if earliest >= self._ref_end:  # every reference is over: no overlap
-            self._ref_now = np.zeros_like(self._ref_velocity)
+            self._ref_now = np.zeros(self._ref_velocity.shape)
         else:
             t1 = time + self._dt0
             overlap = np.minimum(t1, self._ref_duration) - time  # time >= 0: max(t0, 0) is t0

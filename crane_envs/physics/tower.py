@@ -699,6 +699,14 @@ class TowerCraneModel:
         return ModalModel([w, w], [z, z], gains, INPUTS, ("radial", "tangential"))
 
 
+def _with_column(rows: tuple[np.ndarray, ...], i: int, values: Sequence[float]) -> tuple:
+    """Return copies of the arrays ``rows`` with element ``i`` of each set to ``values``."""
+    out = tuple(row.copy() for row in rows)
+    for row, value in zip(out, values, strict=True):
+        row[i] = value
+    return out
+
+
 class TowerCraneBatch:
     """``n`` tower cranes of one configuration in one Chipmunk space: a vector env's physics.
 
@@ -743,8 +751,8 @@ class TowerCraneBatch:
         self._last_acc = np.zeros((5, n))
         self._end: Any = np.zeros((9, n))
         self._last_a: Any = np.zeros((2, n))
-        self._relative = np.zeros((6, n))
-        self._suspension = np.zeros((2, n))
+        self._relative: tuple[np.ndarray, ...] = tuple(np.zeros(n) for _ in range(6))
+        self._suspension: tuple[np.ndarray, ...] = (np.zeros(n), np.zeros(n))
         self._trig: tuple[np.ndarray, np.ndarray] | None = None
 
     def load(self, i: int, model: TowerCraneModel) -> None:
@@ -758,17 +766,18 @@ class TowerCraneBatch:
             batch.load(i, drive)
         self.out_of_reach[i] = model.out_of_reach
         self._has_end[i] = False
-        self._relative[:, i] = model.relative_state()
-        self._suspension[:, i] = model.suspension()
+        # (copies: the step's arrays may be its first-same-as-last state's too)
+        self._relative = _with_column(self._relative, i, model.relative_state())
+        self._suspension = _with_column(self._suspension, i, model.suspension())
         self._trig = None
 
     # ------------------------------------------------------------------ state
-    def relative_state(self) -> np.ndarray:
-        """Each payload's 3-D offset and rates, shape (6, n) (as the single model's)."""
+    def relative_state(self) -> tuple[np.ndarray, ...]:
+        """Each payload's 3-D offset and rates: six arrays of shape (n,), as the single model's."""
         return self._relative
 
-    def suspension(self) -> np.ndarray:
-        """Horizontal position of each suspension point (m), shape (2, n)."""
+    def suspension(self) -> tuple[np.ndarray, ...]:
+        """Horizontal position of each suspension point (m): x and y, shape (n,) each."""
         return self._suspension
 
     def slew_cos_sin(self) -> tuple[np.ndarray, np.ndarray]:
@@ -785,7 +794,7 @@ class TowerCraneBatch:
         both swings of every crane through :func:`swing_angle_rate` at once.
         """
         c, s = self.slew_cos_sin()
-        a, b, ad, bd, h, hd = jib_components(tuple(self._relative), c, s, self.drives[2].velocity)
+        a, b, ad, bd, h, hd = jib_components(self._relative, c, s, self.drives[2].velocity)
         return swing_angle_rate(np.array([a, b]), np.array([ad, bd]), h, hd, atan2_array)
 
     def drives_still(self) -> np.ndarray:
@@ -898,8 +907,8 @@ class TowerCraneBatch:
             dzd = (lnv * lrv - (dx * wx + dy * wy)) / dz
         else:
             dz, dzd = relative_height(dx, dy, wx, wy, lnv, lrv, np.sqrt)
-        self._relative = np.array([dx, dy, dz, wx, wy, dzd])
-        self._suspension = np.array([sx, sy])
+        self._relative = (dx, dy, dz, wx, wy, dzd)
+        self._suspension = (sx, sy)
 
     def _smooth_substep(
         self, q: np.ndarray, w: np.ndarray, acc: np.ndarray, pos: np.ndarray, vel: np.ndarray,
