@@ -19,7 +19,11 @@ and ``--minibatches K`` sets ``batch_size`` to a K-th of each rollout (a
 throughput configuration for many envs: CleanRL's vectorized PPO uses 4
 minibatches and 4 epochs, ``--minibatches 4 --hyperparams n_epochs=4``).
 It prints a markdown table of env steps per second of ``model.learn``
-(collection and updates together) and the median ratio over the rounds.
+(collection and updates together), the median ratio over the rounds, the
+gradient updates' time per env step (PPO's ``train``, the mean of both
+sides) and the bound those updates put on the ratio: ``DummyVecEnv``'s time
+per env step over the updates' alone, the ratio a native env whose
+collection cost nothing would reach.
 """
 
 from __future__ import annotations
@@ -30,7 +34,7 @@ import time
 from collections.abc import Mapping, Sequence
 from typing import Any
 
-__all__ = ["BENCH_OVERRIDES", "bench_config", "main", "ppo_steps_per_second"]
+__all__ = ["BENCH_OVERRIDES", "bench_config", "main", "ppo_steps_per_second", "ppo_timing"]
 
 BENCH_OVERRIDES: dict[str, Any] = {"randomize": {}, "residual": None}
 """Overrides of every benchmark config: the native vector env takes neither block."""
@@ -74,6 +78,24 @@ def ppo_steps_per_second(
 
     ``kind`` is ``"dummy"`` or ``"native"``; the config is :func:`bench_config`'s.
     """
+    return ppo_timing(env_id, n_envs, kind, rollouts, seed, overrides, minibatches)[0]
+
+
+def ppo_timing(
+    env_id: str,
+    n_envs: int,
+    kind: str,
+    rollouts: int,
+    seed: int = 0,
+    overrides: Mapping[str, Any] | None = None,
+    minibatches: int | None = None,
+) -> tuple[float, float]:
+    """:func:`ppo_steps_per_second`, and the gradient updates' time per env step (s).
+
+    The updates are PPO's ``train`` (every epoch's minibatches), timed inside
+    the same ``learn``; the rest is collection (env steps, policy forward
+    passes, the rollout buffer).
+    """
     if kind not in ("dummy", "native"):
         raise ValueError(f"kind must be 'dummy' or 'native', got {kind!r}")
     from stable_baselines3 import PPO
@@ -104,11 +126,20 @@ def ppo_steps_per_second(
     policy = algo_kwargs.pop("policy", "MlpPolicy")
     model = PPO(policy, vec, seed=seed, verbose=0, device="cpu", **algo_kwargs)
     steps = rollouts * n_envs * int(config["n_steps"])
+    updates = [0.0]
+    train = model.train
+
+    def timed_train() -> None:
+        started = time.perf_counter()
+        train()
+        updates[0] += time.perf_counter() - started
+
+    model.train = timed_train  # type: ignore[method-assign]
     t0 = time.perf_counter()
     model.learn(total_timesteps=steps)
     elapsed = time.perf_counter() - t0
     vec.close()
-    return steps / elapsed
+    return steps / elapsed, updates[0] / steps
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -146,28 +177,30 @@ def main(argv: Sequence[str] | None = None) -> int:
     started = time.perf_counter()
     lines = [
         "| env | N | n_steps | batch_size | n_epochs | DummyVecEnv (steps/s) "
-        "| native + adapter (steps/s) | ratio |",
-        "|---|---|---|---|---|---|---|---|",
+        "| native + adapter (steps/s) | ratio | updates (µs per env step) | bound |",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
     for env_id in args.envs:
         for n in args.sizes:
             cfg = bench_config(env_id, n, overrides, args.minibatches)
-            dummy, native, ratios = [], [], []
+            dummy, native, ratios, updates, bounds = [], [], [], [], []
             for r in range(args.rounds):
                 seed = args.seed + r
-                d, v = (
-                    ppo_steps_per_second(
-                        env_id, n, kind, args.rollouts, seed, overrides, args.minibatches
-                    )
+                (d, d_up), (v, v_up) = (
+                    ppo_timing(env_id, n, kind, args.rollouts, seed, overrides, args.minibatches)
                     for kind in ("dummy", "native")
                 )
                 dummy.append(d)
                 native.append(v)
                 ratios.append(v / d)
+                update = 0.5 * (d_up + v_up)  # the same updates on both sides
+                updates.append(update)
+                bounds.append(1.0 / d / update)  # the ratio if collection cost nothing
             lines.append(
                 f"| {env_id.split('/')[-1]} | {n} | {cfg['n_steps']} | {cfg['batch_size']} "
                 f"| {cfg['n_epochs']} | {statistics.median(dummy):,.0f} "
-                f"| {statistics.median(native):,.0f} | {statistics.median(ratios):.2f}x |"
+                f"| {statistics.median(native):,.0f} | {statistics.median(ratios):.2f}x "
+                f"| {statistics.median(updates) * 1e6:.0f} | {statistics.median(bounds):.2f}x |"
             )
     lines += ["", f"Run time {time.perf_counter() - started:.0f} s."]
     print("\n".join(lines))

@@ -485,6 +485,16 @@ def test_ppo_bench_trains_with_the_envs_own_config_on_both_sides():
         bench_config(TOWER, 64, minibatches=0)
 
 
+def test_ppo_timing_splits_the_updates_from_the_whole_learn():
+    pytest.importorskip("stable_baselines3")
+    from agents.bench import ppo_timing
+
+    small = {"n_steps": 32, "batch_size": 16, "n_epochs": 2, "policy_kwargs": {"net_arch": [8]}}
+    rate, update = ppo_timing(TOWER, 2, "native", 2, overrides=small)
+    # the updates are part of each env step's time, not all of it (collection is the rest)
+    assert 0.0 < update < 1.0 / rate
+
+
 @pytest.mark.parametrize(
     "env_id, kwargs",
     [
