@@ -586,7 +586,7 @@ class DriveBatch:
             self.jumped = False
             return self._zero_profile(n)
         if not self.skip_still or still or moving == self.n or commanded == self.n:
-            return self._profile(n, dt, still)  # (no drive both still and commanded still)
+            return self._profile(n, dt, still)  # (no crane whose drive the model skips)
         # the model skips its still drives: they keep their state (its signed zeros too)
         idle = (self.velocity == 0.0) & (self.command == 0.0) & (self.pending_jump == 0.0)
         if not count_nonzero(idle):
