@@ -368,11 +368,27 @@ def test_numpy_functions_that_differ_from_math_are_not_used(monkeypatch):
         assert not planar_physics.numpy_matches_math("atan2")
         y, x = np.full(2000, 0.3), np.linspace(0.1, 2.0, 2000)
         assert atan2_array(y, x).tolist() == [math.atan2(0.3, b) for b in x.tolist()]
+        # broadcast as numpy's arctan2 would: rows of y against one x
+        rows = atan2_array(np.array([[0.3] * 4, [-0.2] * 4]), x[:4])
+        assert rows.tolist() == [[math.atan2(v, b) for b in x[:4].tolist()] for v in (0.3, -0.2)]
         with pytest.raises(ValueError, match="name"):
             planar_physics.numpy_matches_math("hypot")
     finally:
         monkeypatch.undo()
         planar_physics.numpy_matches_math.cache_clear()
+
+
+@pytest.mark.parametrize(
+    "env_id, kwargs",
+    [(PLANAR, {"episode_duration": 0.6}), (TOWER, {"episode_duration": 0.6}), CASES[6]],
+)
+def test_vector_envs_match_with_maths_functions_applied_element_by_element(
+    monkeypatch, env_id, kwargs
+):
+    # the path of CPUs where numpy's arctan2 / arccos differ from math's (AVX-512)
+    monkeypatch.setattr(planar_physics, "numpy_matches_math", lambda name: False)
+    ends, _ = run_both(env_id, kwargs, 3, 40)
+    assert ends >= N
 
 
 @pytest.mark.parametrize("cls", [PlanarCraneVectorEnv, TowerCraneVectorEnv])

@@ -834,9 +834,11 @@ def map_float(function: Any, *columns: np.ndarray) -> np.ndarray:
     own) in the last bit for some inputs, and so may its ``arctan2`` and
     ``arccos`` (see :func:`numpy_matches_math`); the batch models call this
     instead where they must, so that every crane follows the single model
-    bit for bit. The columns may have any shape (all the same); so has the
-    result.
+    bit for bit. The columns broadcast against each other (as numpy's own
+    functions' arguments do); the result has their broadcast shape.
     """
+    if len(columns) > 1 and any(c.shape != columns[0].shape for c in columns):
+        columns = tuple(np.broadcast_arrays(*columns))
     shape = columns[0].shape
     lists = [c.ravel().tolist() for c in columns]
     out = np.fromiter(map(function, *lists), dtype=np.float64, count=len(lists[0]))
