@@ -1,7 +1,8 @@
 """Soak test: many steps of every env with random and extreme actions.
 
 ``python -m crane_envs.soak --steps 1000000`` steps each registered env (and
-the domain-randomization wrapper) through ``gymnasium.make`` with a mix of
+the domain-randomization wrapper) through ``gymnasium.make``, and the planar
+and tower cranes' native vector envs (``gymnasium.make_vec``, N = 8), with a mix of
 actions: uniform in the box, bang-bang, far outside the box (up to 1e300),
 and, about one step in a hundred, a non-finite action that must be refused
 with ``ValueError``. It checks every observation, reward and info value for
@@ -32,7 +33,15 @@ from crane_envs.wrappers import DomainRandomization
 
 __all__ = ["ENVS", "SoakResult", "main", "rss_bytes", "soak"]
 
-ENVS: Mapping[str, Callable[[], gym.Env]] = {
+VECTOR_N = 8
+"""Cranes of each soaked native vector env."""
+
+
+def _native(env_id: str) -> gym.vector.VectorEnv:
+    return gym.make_vec(env_id, num_envs=VECTOR_N, vectorization_mode="vector_entry_point")
+
+
+ENVS: Mapping[str, Callable[[], gym.Env | gym.vector.VectorEnv]] = {
     "PlanarCrane-v0": lambda: gym.make("crane_envs/PlanarCrane-v0"),
     "TowerCrane-v0": lambda: gym.make("crane_envs/TowerCrane-v0"),
     "TwoMassSpringDamper-v0": lambda: gym.make("crane_envs/TwoMassSpringDamper-v0"),
@@ -40,6 +49,8 @@ ENVS: Mapping[str, Callable[[], gym.Env]] = {
     "DomainRandomization(PlanarCrane-v0)": lambda: DomainRandomization(
         "crane_envs/PlanarCrane-v0", {"frequency_error": (-0.2, 0.2), "payload_mass": (0.5, 2.0)}
     ),
+    f"PlanarCrane-v0 (vector, N={VECTOR_N})": lambda: _native("crane_envs/PlanarCrane-v0"),
+    f"TowerCrane-v0 (vector, N={VECTOR_N})": lambda: _native("crane_envs/TowerCrane-v0"),
 }
 """The soaked envs by the name the table shows, each built as users build it."""
 
@@ -145,9 +156,15 @@ def soak(
     seed: int = 0,
     warmup: int | None = None,
     trace: bool = False,
-    make: Callable[[], gym.Env] | None = None,
+    make: Callable[[], gym.Env | gym.vector.VectorEnv] | None = None,
 ) -> SoakResult:
     """Step one env ``steps`` times with random and extreme actions and measure it.
+
+    A native vector env (the ``(vector, N=...)`` entries) takes its N
+    actions per call from the same mix, its steps counted per stepped env;
+    a non-finite action of an env being stepped must make the call raise
+    ``ValueError`` and change nothing (one refused action per such call; an
+    env being reset ignores its action, as the vector API has it).
 
     Parameters
     ----------
@@ -176,6 +193,8 @@ def soak(
     n_warm = min(steps // 10, 20_000) if warmup is None else int(warmup)
     env = build()
     rng = np.random.default_rng(seed)
+    if isinstance(env, gym.vector.VectorEnv):
+        return _soak_vector(name, env, steps, seed, n_warm, trace, rng)
     shape = env.action_space.shape
     assert shape is not None, "the crane envs have Box action spaces"
     n_act = math.prod(shape)
@@ -208,6 +227,73 @@ def soak(
         if terminated or truncated:
             episodes += 1
             env.reset()
+            if not baseline_taken and done_steps >= n_warm:
+                gc.collect()
+                if trace:
+                    tracemalloc.start()
+                    traced0 = tracemalloc.get_traced_memory()[0]
+                rss0 = rss_bytes()
+                baseline_taken = True
+            elif baseline_taken and done_steps >= steps:
+                break
+    seconds = time.perf_counter() - t0
+    gc.collect()
+    traced: int | None = None
+    if trace:
+        traced = tracemalloc.get_traced_memory()[0] - traced0
+        tracemalloc.stop()
+    growth = rss_bytes() - rss0
+    env.close()
+    return SoakResult(
+        name, done_steps, seconds, episodes, growth, traced, non_finite, rejected, accepted_bad
+    )
+
+
+def _soak_vector(
+    name: str,
+    env: gym.vector.VectorEnv,
+    steps: int,
+    seed: int,
+    n_warm: int,
+    trace: bool,
+    rng: np.random.Generator,
+) -> SoakResult:
+    """:func:`soak` of a native vector env (see there)."""
+    n = env.num_envs
+    shape = env.single_action_space.shape
+    assert shape is not None, "the crane envs have Box action spaces"
+    n_act = math.prod(shape)
+    env.reset(seed=seed)
+    done_steps = episodes = non_finite = rejected = accepted_bad = 0
+    rss0 = traced0 = 0
+    baseline_taken = False
+    resetting = np.zeros(n, dtype=bool)
+    chunk, bad = _actions(rng, n_act)
+    row = _CHUNK  # (drawn below)
+    t0 = time.perf_counter()
+    while True:
+        if row + n > _CHUNK:
+            chunk, bad = _actions(rng, n_act)
+            row = 0
+        actions = chunk[row : row + n].reshape((n, *shape))
+        bad_rows = bad[row : row + n] & ~resetting
+        row += n
+        if bad_rows.any():
+            try:
+                env.step(actions)
+            except ValueError:
+                rejected += 1
+            else:
+                accepted_bad += 1
+            continue
+        obs, reward, terminated, truncated, info = env.step(actions)
+        done_steps += n - int(np.count_nonzero(resetting))
+        if not (np.all(np.isfinite(obs)) and np.all(np.isfinite(reward)) and _finite(info)):
+            non_finite += 1
+        resetting = terminated | truncated
+        ended = int(np.count_nonzero(resetting))
+        if ended:
+            episodes += ended
             if not baseline_taken and done_steps >= n_warm:
                 gc.collect()
                 if trace:
