@@ -268,7 +268,32 @@ def main(argv: Sequence[str] | None = None) -> int:
         "--sizes", nargs="*", type=int, default=list(SIZES), help="vector env sizes"
     )
     parser.add_argument("--no-accuracy", action="store_true", help="skip the accuracy figures")
+    parser.add_argument(
+        "--maths-element-by-element",
+        action="store_true",
+        help="run the vector envs on the path of CPUs whose numpy arctan2/arccos differ "
+        "from math's (math's functions applied element by element)",
+    )
     args = parser.parse_args(argv)
+    if args.maths_element_by_element:
+        from crane_envs.physics import planar as planar_physics
+
+        matches = planar_physics.numpy_matches_math
+        planar_physics.numpy_matches_math = _never  # type: ignore[assignment]
+        try:
+            return _run(args)
+        finally:
+            planar_physics.numpy_matches_math = matches
+    return _run(args)
+
+
+def _never(name: str) -> bool:
+    """Stand-in for :func:`~crane_envs.physics.planar.numpy_matches_math` on that path."""
+    return False
+
+
+def _run(args: argparse.Namespace) -> int:
+    """Run the benchmark of the parsed command line; print the tables."""
     started = time.perf_counter()
     envs = list(args.envs)
     # the vector columns only where an env registers a native vector env
@@ -294,7 +319,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         f"CartPole-v1 (single env): {_fmt(cart_rate)} steps/s (median of {args.rounds} rounds)",
         "",
         "Env steps per second, and in brackets the ratio to CartPole-v1 in the same round "
-        "(median over the rounds)" + ("; N: native vector env of N cranes." if sizes else "."),
+        "(median over the rounds)"
+        + ("; N: native vector env of N cranes." if sizes else ".")
+        + (
+            " math's atan2 and acos applied element by element (--maths-element-by-element)."
+            if args.maths_element_by_element
+            else ""
+        ),
         "",
         "| env | " + " | ".join(columns) + " | peak Python memory (MiB) |",
         "|---|" + "---|" * (len(columns) + 1),

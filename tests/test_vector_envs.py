@@ -397,6 +397,29 @@ def test_vector_envs_are_registered_as_vector_entry_points(cls):
     assert isinstance(native(env_id, 2), cls)
 
 
+def test_bench_times_the_element_by_element_path_on_request(capsys, monkeypatch):
+    from crane_envs.bench import main
+
+    calls = []
+    element_wise = planar_physics.map_float
+
+    def counted(*args):
+        calls.append(args[0])
+        return element_wise(*args)
+
+    monkeypatch.setattr(planar_physics, "map_float", counted)
+    argv = ["--steps", "200", "--rounds", "1", "--sizes", "8", "--envs", TOWER, "--no-accuracy"]
+    main([*argv, "--maths-element-by-element"])
+    assert math.atan2 in calls and math.acos in calls
+    assert "element by element" in capsys.readouterr().out
+    assert planar_physics.numpy_matches_math is not None
+    numpy_atan2 = planar_physics.numpy_matches_math("atan2")  # (its check maps math's too)
+    planar_physics.numpy_matches_math("acos")
+    calls.clear()
+    main(argv)  # (restored: numpy's functions again where they match)
+    assert (math.atan2 in calls) == (not numpy_atan2)
+
+
 def test_bench_prints_the_vector_columns(capsys):
     from crane_envs.bench import main
 
