@@ -34,7 +34,7 @@ import time
 from collections.abc import Mapping, Sequence
 from typing import Any
 
-__all__ = ["BENCH_OVERRIDES", "bench_config", "main", "ppo_steps_per_second", "ppo_timing"]
+__all__ = ["BENCH_OVERRIDES", "bench_config", "main", "ppo_timing"]
 
 BENCH_OVERRIDES: dict[str, Any] = {"randomize": {}, "residual": None}
 """Overrides of every benchmark config: the native vector env takes neither block."""
@@ -65,22 +65,6 @@ def bench_config(
     return config
 
 
-def ppo_steps_per_second(
-    env_id: str,
-    n_envs: int,
-    kind: str,
-    rollouts: int,
-    seed: int = 0,
-    overrides: Mapping[str, Any] | None = None,
-    minibatches: int | None = None,
-) -> float:
-    """Env steps per second of PPO's ``learn`` over ``rollouts`` rollouts of ``n_envs`` envs.
-
-    ``kind`` is ``"dummy"`` or ``"native"``; the config is :func:`bench_config`'s.
-    """
-    return ppo_timing(env_id, n_envs, kind, rollouts, seed, overrides, minibatches)[0]
-
-
 def ppo_timing(
     env_id: str,
     n_envs: int,
@@ -90,11 +74,13 @@ def ppo_timing(
     overrides: Mapping[str, Any] | None = None,
     minibatches: int | None = None,
 ) -> tuple[float, float]:
-    """:func:`ppo_steps_per_second`, and the gradient updates' time per env step (s).
+    """Return PPO's env steps per second and its gradient updates' time per env step (s).
 
-    The updates are PPO's ``train`` (every epoch's minibatches), timed inside
-    the same ``learn``; the rest is collection (env steps, policy forward
-    passes, the rollout buffer).
+    Over ``rollouts`` rollouts of ``n_envs`` envs in one ``learn``; ``kind``
+    is ``"dummy"`` or ``"native"``; the config is :func:`bench_config`'s.
+    The updates are PPO's ``train`` (every epoch's minibatches), timed
+    inside the same ``learn``; the rest is collection (env steps, policy
+    forward passes, the rollout buffer).
     """
     if kind not in ("dummy", "native"):
         raise ValueError(f"kind must be 'dummy' or 'native', got {kind!r}")

@@ -133,6 +133,37 @@ def _finite(value: Any) -> bool:
     return True
 
 
+class _Memory:
+    """The soak's memory baseline (after the warm-up, at an episode boundary) and growth."""
+
+    def __init__(self, trace: bool) -> None:
+        self.trace = trace
+        self.taken = False
+        self._rss0 = self._traced0 = 0
+
+    def at_boundary(self, done: int, warmup: int, steps: int) -> bool:
+        """At an episode boundary: take the baseline once past ``warmup``; whether to stop."""
+        if self.taken:
+            return done >= steps
+        if done >= warmup:
+            gc.collect()
+            if self.trace:
+                tracemalloc.start()
+                self._traced0 = tracemalloc.get_traced_memory()[0]
+            self._rss0 = rss_bytes()
+            self.taken = True
+        return False
+
+    def growth(self) -> tuple[int, int | None]:
+        """Return the growth of the RSS and (traced) of the Python heap since the baseline."""
+        gc.collect()
+        traced: int | None = None
+        if self.trace:
+            traced = tracemalloc.get_traced_memory()[0] - self._traced0
+            tracemalloc.stop()
+        return rss_bytes() - self._rss0, traced
+
+
 def _actions(rng: np.random.Generator, n: int) -> tuple[np.ndarray, np.ndarray]:
     """Draw a chunk of actions (rows) and a mask of the rows made non-finite."""
     kind = rng.random(_CHUNK)
@@ -191,27 +222,28 @@ def soak(
         raise ValueError(f"steps must be an integer >= 1, got {steps!r}")
     build = ENVS[name] if make is None else make
     n_warm = min(steps // 10, 20_000) if warmup is None else int(warmup)
-    env = build()
+    env: Any = build()  # a gymnasium Env, or a VectorEnv
     rng = np.random.default_rng(seed)
-    if isinstance(env, gym.vector.VectorEnv):
-        return _soak_vector(name, env, steps, seed, n_warm, trace, rng)
-    shape = env.action_space.shape
+    vector = isinstance(env, gym.vector.VectorEnv)
+    n = env.num_envs if vector else 1  # actions per call
+    shape = (env.single_action_space if vector else env.action_space).shape
     assert shape is not None, "the crane envs have Box action spaces"
     n_act = math.prod(shape)
     env.reset(seed=seed)
     done_steps = episodes = non_finite = rejected = accepted_bad = 0
-    rss0 = traced0 = 0
-    baseline_taken = False
+    memory = _Memory(trace)
+    resetting = np.zeros(n, dtype=bool)  # a vector env's envs that ignore their action
     chunk, bad = _actions(rng, n_act)
     row = 0
     t0 = time.perf_counter()
     while True:
-        if row == _CHUNK:
+        if row + n > _CHUNK:
             chunk, bad = _actions(rng, n_act)
             row = 0
-        action = chunk[row]  # float64: 1e300 stays finite
-        is_bad = bool(bad[row])
-        row += 1
+        rows = chunk[row : row + n]  # float64: 1e300 stays finite
+        is_bad = bool((bad[row : row + n] & ~resetting).any())
+        row += n
+        action = rows.reshape((n, *shape)) if vector else rows[0].reshape(shape)
         if is_bad:
             try:
                 env.step(action)
@@ -221,95 +253,22 @@ def soak(
                 accepted_bad += 1
             continue
         obs, reward, terminated, truncated, info = env.step(action)
-        done_steps += 1
-        if not (np.all(np.isfinite(obs)) and math.isfinite(reward) and _finite(info)):
-            non_finite += 1
-        if terminated or truncated:
-            episodes += 1
-            env.reset()
-            if not baseline_taken and done_steps >= n_warm:
-                gc.collect()
-                if trace:
-                    tracemalloc.start()
-                    traced0 = tracemalloc.get_traced_memory()[0]
-                rss0 = rss_bytes()
-                baseline_taken = True
-            elif baseline_taken and done_steps >= steps:
-                break
-    seconds = time.perf_counter() - t0
-    gc.collect()
-    traced: int | None = None
-    if trace:
-        traced = tracemalloc.get_traced_memory()[0] - traced0
-        tracemalloc.stop()
-    growth = rss_bytes() - rss0
-    env.close()
-    return SoakResult(
-        name, done_steps, seconds, episodes, growth, traced, non_finite, rejected, accepted_bad
-    )
-
-
-def _soak_vector(
-    name: str,
-    env: gym.vector.VectorEnv,
-    steps: int,
-    seed: int,
-    n_warm: int,
-    trace: bool,
-    rng: np.random.Generator,
-) -> SoakResult:
-    """:func:`soak` of a native vector env (see there)."""
-    n = env.num_envs
-    shape = env.single_action_space.shape
-    assert shape is not None, "the crane envs have Box action spaces"
-    n_act = math.prod(shape)
-    env.reset(seed=seed)
-    done_steps = episodes = non_finite = rejected = accepted_bad = 0
-    rss0 = traced0 = 0
-    baseline_taken = False
-    resetting = np.zeros(n, dtype=bool)
-    chunk, bad = _actions(rng, n_act)
-    row = _CHUNK  # (drawn below)
-    t0 = time.perf_counter()
-    while True:
-        if row + n > _CHUNK:
-            chunk, bad = _actions(rng, n_act)
-            row = 0
-        actions = chunk[row : row + n].reshape((n, *shape))
-        bad_rows = bad[row : row + n] & ~resetting
-        row += n
-        if bad_rows.any():
-            try:
-                env.step(actions)
-            except ValueError:
-                rejected += 1
-            else:
-                accepted_bad += 1
-            continue
-        obs, reward, terminated, truncated, info = env.step(actions)
         done_steps += n - int(np.count_nonzero(resetting))
         if not (np.all(np.isfinite(obs)) and np.all(np.isfinite(reward)) and _finite(info)):
             non_finite += 1
-        resetting = terminated | truncated
-        ended = int(np.count_nonzero(resetting))
+        if vector:
+            resetting = terminated | truncated  # (reset by the env's next step)
+            ended = int(np.count_nonzero(resetting))
+        else:
+            ended = int(terminated or truncated)
+            if ended:
+                env.reset()
         if ended:
             episodes += ended
-            if not baseline_taken and done_steps >= n_warm:
-                gc.collect()
-                if trace:
-                    tracemalloc.start()
-                    traced0 = tracemalloc.get_traced_memory()[0]
-                rss0 = rss_bytes()
-                baseline_taken = True
-            elif baseline_taken and done_steps >= steps:
+            if memory.at_boundary(done_steps, n_warm, steps):
                 break
     seconds = time.perf_counter() - t0
-    gc.collect()
-    traced: int | None = None
-    if trace:
-        traced = tracemalloc.get_traced_memory()[0] - traced0
-        tracemalloc.stop()
-    growth = rss_bytes() - rss0
+    growth, traced = memory.growth()
     env.close()
     return SoakResult(
         name, done_steps, seconds, episodes, growth, traced, non_finite, rejected, accepted_bad

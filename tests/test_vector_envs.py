@@ -505,7 +505,7 @@ def test_many_cranes_follow_the_single_envs_exactly(env_id):
 
 def test_ppo_bench_trains_with_the_envs_own_config_on_both_sides():
     pytest.importorskip("stable_baselines3")
-    from agents.bench import bench_config, ppo_steps_per_second
+    from agents.bench import bench_config, ppo_timing
     from agents.train import load_config
 
     cfg = bench_config(TOWER, 64)
@@ -517,7 +517,7 @@ def test_ppo_bench_trains_with_the_envs_own_config_on_both_sides():
     assert cfg["n_envs"] == 64 and cfg["randomize"] == {} and cfg["residual"] is None
     assert bench_config(TOWER, 8, {"n_steps": 16})["n_steps"] == 16
     with pytest.raises(ValueError, match="kind"):
-        ppo_steps_per_second(TOWER, 2, "async", 1)
+        ppo_timing(TOWER, 2, "async", 1)
     # a K-th of each rollout per minibatch, checked
     assert bench_config(TOWER, 64, minibatches=4)["batch_size"] == 64 * 1024 // 4
     with pytest.raises(ValueError, match="minibatches"):
