@@ -240,10 +240,13 @@ def soak(
         if row + n > _CHUNK:
             chunk, bad = _actions(rng, n_act)
             row = 0
-        rows = chunk[row : row + n]  # float64: 1e300 stays finite
-        is_bad = bool((bad[row : row + n] & ~resetting).any())
+        if vector:
+            action = chunk[row : row + n].reshape((n, *shape))  # float64: 1e300 stays finite
+            is_bad = bool((bad[row : row + n] & ~resetting).any())
+        else:
+            action = chunk[row]
+            is_bad = bool(bad[row])
         row += n
-        action = rows.reshape((n, *shape)) if vector else rows[0].reshape(shape)
         if is_bad:
             try:
                 env.step(action)
@@ -253,16 +256,19 @@ def soak(
                 accepted_bad += 1
             continue
         obs, reward, terminated, truncated, info = env.step(action)
-        done_steps += n - int(np.count_nonzero(resetting))
-        if not (np.all(np.isfinite(obs)) and np.all(np.isfinite(reward)) and _finite(info)):
-            non_finite += 1
         if vector:
+            done_steps += n - int(np.count_nonzero(resetting))
+            finite = bool(np.all(np.isfinite(reward)))
             resetting = terminated | truncated  # (reset by the env's next step)
             ended = int(np.count_nonzero(resetting))
         else:
+            done_steps += 1
+            finite = math.isfinite(reward)
             ended = int(terminated or truncated)
             if ended:
                 env.reset()
+        if not (finite and np.all(np.isfinite(obs)) and _finite(info)):
+            non_finite += 1
         if ended:
             episodes += ended
             if memory.at_boundary(done_steps, n_warm, steps):
