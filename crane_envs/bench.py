@@ -276,20 +276,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     )
     args = parser.parse_args(argv)
     if args.maths_element_by_element:
-        from crane_envs.physics import planar as planar_physics
+        from crane_envs.physics.planar import maths_element_by_element
 
-        matches = planar_physics.numpy_matches_math
-        planar_physics.numpy_matches_math = _never  # type: ignore[assignment]
-        try:
+        with maths_element_by_element():
             return _run(args)
-        finally:
-            planar_physics.numpy_matches_math = matches
     return _run(args)
-
-
-def _never(name: str) -> bool:
-    """Stand-in for :func:`~crane_envs.physics.planar.numpy_matches_math` on that path."""
-    return False
 
 
 def _run(args: argparse.Namespace) -> int:

@@ -382,12 +382,10 @@ def test_numpy_functions_that_differ_from_math_are_not_used(monkeypatch):
     "env_id, kwargs",
     [(PLANAR, {"episode_duration": 0.6}), (TOWER, {"episode_duration": 0.6}), CASES[6]],
 )
-def test_vector_envs_match_with_maths_functions_applied_element_by_element(
-    monkeypatch, env_id, kwargs
-):
+def test_vector_envs_match_with_maths_functions_applied_element_by_element(env_id, kwargs):
     # the path of CPUs where numpy's arctan2 / arccos differ from math's (AVX-512)
-    monkeypatch.setattr(planar_physics, "numpy_matches_math", lambda name: False)
-    ends, _ = run_both(env_id, kwargs, 3, 40)
+    with planar_physics.maths_element_by_element():
+        ends, _ = run_both(env_id, kwargs, 3, 40)
     assert ends >= N
 
 
@@ -412,7 +410,7 @@ def test_bench_times_the_element_by_element_path_on_request(capsys, monkeypatch)
     main([*argv, "--maths-element-by-element"])
     assert math.atan2 in calls and math.acos in calls
     assert "element by element" in capsys.readouterr().out
-    assert planar_physics.numpy_matches_math is not None
+    assert not planar_physics._ELEMENT_BY_ELEMENT[0]  # (restored)
     numpy_atan2 = planar_physics.numpy_matches_math("atan2")  # (its check maps math's too)
     planar_physics.numpy_matches_math("acos")
     calls.clear()

@@ -101,13 +101,12 @@ class CraneVectorEnv(VectorEnv):
         self.episode_duration: float = e0.episode_duration
         self.mode_names: tuple[str, ...] = e0.mode_names
         self._act_index = list(e0._act_index)
-        self._max_speed = list(e0._max_speed)
         # the step's constants as 0-d arrays (crane_envs.physics.fastnp.scalar)
         self._dt0 = scalar(e0.control_dt)
         nw = e0._neg_weights
         self._neg_weights = (scalar(nw[0]), scalar(nw[1]), scalar(nw[2]))
         self._swing_scale0 = scalar(e0.SWING_REWARD_SCALE)
-        self._max_speed0 = [scalar(v) for v in self._max_speed]
+        self._max_speed0 = [scalar(v) for v in e0._max_speed]
         self._settle_tolerance = e0.settle_tolerance
         n_in, n_act = len(self.input_names), len(self.actuated)
         self._n_act = n_act
@@ -409,7 +408,7 @@ class CraneVectorEnv(VectorEnv):
             for key, values in extra.items():
                 infos[key] = keep(values)
                 infos[f"_{key}"] = stepped
-            if count_nonzero(terminated) or count_nonzero(ended):
+            if count_nonzero(ended):  # (terminated ones among them)
                 for i in np.flatnonzero(ended).tolist():
                     env_info: dict[str, Any] = {}
                     reason = reasons[i] if (reasons is not None and terminated[i]) else None

@@ -3,11 +3,11 @@
 A vector env's step is a few hundred numpy operations on arrays of some
 dozens of elements, where numpy's fixed cost per call is most of the time;
 :func:`count_nonzero` is numpy's own C function (``numpy.count_nonzero``
-without its Python-level dispatch, about a quarter of a microsecond less
-per call), and the checks below are written on it (no reductions, which
-cost about a microsecond each on small arrays). :func:`scalar` makes the 0-d
-array that numpy multiplies an array by about a quarter of a microsecond
-faster than by a Python float (same result, the same float64 operation).
+without its Python-level dispatch), and the checks below are written on it
+instead of reductions (``min``, ``any``, ``all``), which cost several times
+more on small arrays. :func:`scalar` makes the 0-d array that numpy
+multiplies an array by faster than by a Python float (the same float64
+operation, the same result).
 """
 
 from __future__ import annotations

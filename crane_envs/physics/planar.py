@@ -53,10 +53,11 @@ Angles are measured from the downward vertical, positive when the body lies at
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import math
 import warnings
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -877,16 +878,36 @@ def numpy_matches_math(name: str) -> bool:
     return bool(np.array_equal(fast.view(np.int64), exact.view(np.int64)))
 
 
+_ELEMENT_BY_ELEMENT = [False]
+"""Whether :func:`maths_element_by_element` is in force (a one-item list: set in place)."""
+
+
+@contextlib.contextmanager
+def maths_element_by_element() -> Iterator[None]:
+    """Within the block, apply ``math``'s atan2 and acos element by element, numpy's or not.
+
+    The path the batch models take on CPUs where numpy's functions differ
+    from ``math``'s (:func:`numpy_matches_math`), on any machine: to time it
+    (``python -m crane_envs.bench --maths-element-by-element``) and test it.
+    """
+    before = _ELEMENT_BY_ELEMENT[0]
+    _ELEMENT_BY_ELEMENT[0] = True
+    try:
+        yield
+    finally:
+        _ELEMENT_BY_ELEMENT[0] = before
+
+
 def atan2_array(y: np.ndarray, x: np.ndarray) -> np.ndarray:
     """``math.atan2`` element by element (bit for bit): numpy's where it is the same."""
-    if numpy_matches_math("atan2"):
+    if not _ELEMENT_BY_ELEMENT[0] and numpy_matches_math("atan2"):
         return np.arctan2(y, x)
     return map_float(math.atan2, y, x)
 
 
 def acos_array(c: np.ndarray) -> np.ndarray:
     """``math.acos`` element by element (bit for bit), ``-1 <= c <= 1``: numpy's where the same."""
-    if numpy_matches_math("acos"):
+    if not _ELEMENT_BY_ELEMENT[0] and numpy_matches_math("acos"):
         return np.arccos(c)
     return map_float(math.acos, c)
 
