@@ -496,7 +496,7 @@ class DriveBatch:
             np.abs(change, out=change)
             self.velocity_variation = self.velocity_variation + change
             self.position, self.velocity = x, v1
-            return np.zeros((1, self.n)), acc[None, :]
+            return self._zero_profile(1)[0], acc[None, :]
         gap = cmd - v0
         steps = np.abs(gap)
         steps /= dv_max  # k = int(steps) substeps at full acceleration
@@ -700,5 +700,12 @@ def all_still(drives: list[DriveBatch]) -> NDArray[np.bool_]:
         for d in drives[1:]:
             still &= d.still()
         return still
-    moving = np.logical_or.reduce([d.velocity for d in drives], axis=0)
-    return np.logical_not(moving)
+    # (the drives whose every velocity is zero leave the answer to the others)
+    moving = [d.velocity for d in drives if count_nonzero(d.velocity)]
+    if not moving:
+        still = np.empty(drives[0].n, dtype=bool)
+        still.fill(True)
+        return still
+    if len(moving) == 1:
+        return moving[0] == 0.0
+    return np.logical_not(np.logical_or.reduce(moving, axis=0))
