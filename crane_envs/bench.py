@@ -10,7 +10,10 @@ spaces before the timed loop (the sampler's cost is not counted). A vector
 env's rate counts env steps (N per call), over at least one whole episode
 and its autoreset. Each ratio is the median over the
 rounds of the rate divided by that round's ``CartPole-v1`` rate, so the
-figures survive a machine whose load changes.
+figures survive a machine whose load changes. Each vector env runs once,
+untimed, before the rounds (with numba, the ``fast`` extra, that compiles
+its loops: :mod:`crane_envs.physics.jit`); the caption says which path the
+vector envs took (``--numpy-only`` forces the numpy path).
 
 The accuracy figures come from a free swing of each model at its default
 physics step, measured against closed forms that do not use the simulation:
@@ -35,6 +38,7 @@ steps, and the process's peak resident size at the end.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import math
 import resource
 import statistics
@@ -46,6 +50,10 @@ from typing import Any
 
 import gymnasium as gym
 import numpy as np
+
+from crane_envs.physics.jit import available as numba_available
+from crane_envs.physics.jit import numpy_only
+from crane_envs.physics.planar import maths_element_by_element
 
 __all__ = ["accuracy", "main", "steps_per_second", "vector_steps_per_second"]
 
@@ -274,13 +282,34 @@ def main(argv: Sequence[str] | None = None) -> int:
         help="run the vector envs on the path of CPUs whose numpy arctan2/arccos differ "
         "from math's (math's functions applied element by element)",
     )
+    parser.add_argument(
+        "--numpy-only",
+        action="store_true",
+        help="run the vector envs on their numpy path even with numba installed "
+        "(the path without the fast extra)",
+    )
     args = parser.parse_args(argv)
-    if args.maths_element_by_element:
-        from crane_envs.physics.planar import maths_element_by_element
+    with contextlib.ExitStack() as stack:
+        if args.maths_element_by_element:  # (a numpy path: numba's loops call C's functions)
+            args.numpy_only = True
+            stack.enter_context(maths_element_by_element())
+        if args.numpy_only:
+            stack.enter_context(numpy_only())
+        return _run(args)
 
-        with maths_element_by_element():
-            return _run(args)
-    return _run(args)
+
+def _vector_path(args: argparse.Namespace) -> str:
+    """Which path the vector envs ran, for the table's caption."""
+    if args.maths_element_by_element:
+        return (
+            "Vector envs on their numpy path, math's atan2 and acos applied element by "
+            "element (--maths-element-by-element)."
+        )
+    if numba_available():
+        return "Vector envs with numba's compiled loops (the fast extra)."
+    if args.numpy_only:
+        return "Vector envs on their numpy path (--numpy-only)."
+    return "Vector envs on their numpy path (numba, the fast extra, is not installed)."
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -293,6 +322,9 @@ def _run(args: argparse.Namespace) -> int:
     rates: dict[tuple[str, str], list[float]] = {}
     ratios: dict[tuple[str, str], list[float]] = {}
     cart: list[float] = []
+    for env_id in envs:  # untimed: numba compiles the vector envs' loops once per process
+        if has_vector_env(env_id) and sizes:
+            vector_steps_per_second(env_id, 2, 0, args.seed)
     for r in range(args.rounds):
         seed = args.seed + r
         p = steps_per_second("CartPole-v1", args.steps, seed)
@@ -312,11 +344,7 @@ def _run(args: argparse.Namespace) -> int:
         "Env steps per second, and in brackets the ratio to CartPole-v1 in the same round "
         "(median over the rounds)"
         + ("; N: native vector env of N cranes." if sizes else ".")
-        + (
-            " math's atan2 and acos applied element by element (--maths-element-by-element)."
-            if args.maths_element_by_element
-            else ""
-        ),
+        + (" " + _vector_path(args) if sizes else ""),
         "",
         "| env | " + " | ".join(columns) + " | peak Python memory (MiB) |",
         "|---|" + "---|" * (len(columns) + 1),

@@ -21,8 +21,11 @@ from gymnasium.vector import AutoresetMode
 
 import crane_envs  # noqa: F401
 from crane_envs.envs.planar import PlanarCraneVectorEnv
+from crane_envs.envs import tower as tower_envs
 from crane_envs.envs.tower import TowerCraneVectorEnv
+from crane_envs.physics import jit
 from crane_envs.physics import planar as planar_physics
+from crane_envs.physics import tower as tower_physics
 from crane_envs.physics.drives import Drive, DriveBatch, DriveSpec
 from crane_envs.physics.planar import acos_array, atan2_array
 
@@ -127,11 +130,63 @@ def run_both(env_id, kwargs, seed, steps, low=-1.5, high=1.5, options=None):
     return ends, reasons
 
 
+@pytest.fixture(params=["numpy", "python", "numba"])
+def loop_path(request, monkeypatch):
+    """The tower vector env's per-crane loops: numpy calls, run by Python, compiled by numba.
+
+    ``numpy``: the path without the fast extra (:func:`jit.numpy_only`);
+    ``python``: the loops numba would compile, interpreted (with ``math``'s
+    functions), so their logic is checked on any machine; ``numba``: the
+    compiled loops (skipped without numba). Yields the names of the loops the
+    ``python`` path ran.
+    """
+    ran: set[str] = set()
+    if request.param == "numpy":
+        with jit.numpy_only():
+            yield ran
+        assert not ran
+        return
+    if request.param == "python":
+        maths = {"sqrt": math.sqrt, "atan2": math.atan2}
+
+        def interpreted(loop, formulas):
+            def run(*args):
+                ran.add(loop.__name__)
+                return loop(*args)
+
+            return run
+
+        monkeypatch.setattr(jit, "available", lambda: True)
+        monkeypatch.setattr(jit, "_compile", interpreted)
+        monkeypatch.setattr(jit, "math_function", maths.__getitem__)
+        yield ran
+        assert "_swing_loop" in ran  # (the substep's loop only where no drive jumps)
+        return
+    if not jit.available():
+        pytest.skip("numba is not installed (the fast extra)")
+    yield ran
+    for loop, formulas in [
+        (tower_physics._smooth_loop, tower_physics._LOOP_FORMULAS),
+        (tower_envs._swing_loop, tower_envs._SWING_FORMULAS),
+    ]:
+        assert jit.compiled(loop, formulas).signatures  # compiled, so it ran
+
+
 @pytest.mark.parametrize("seed", [0, 11])
-@pytest.mark.parametrize("env_id, kwargs", CASES)
+@pytest.mark.parametrize("env_id, kwargs", [c for c in CASES if c[0] == PLANAR])
 def test_native_vector_env_matches_single_envs_exactly_across_autoresets(env_id, kwargs, seed):
     ends, _ = run_both(env_id, kwargs, seed, 45)
     assert ends >= N  # every env went through at least one autoreset
+
+
+@pytest.mark.parametrize("seed", [0, 11])
+@pytest.mark.parametrize("kwargs", [c[1] for c in CASES if c[0] == TOWER])
+def test_tower_vector_env_matches_single_envs_exactly_on_every_path(loop_path, kwargs, seed):
+    ends, _ = run_both(TOWER, kwargs, seed, 45)
+    assert ends >= N
+    if loop_path and not kwargs.get("ideal_drive") and "drive_time_constant" not in kwargs:
+        # (an ideal or lagged drive's profile counts as a jump: the masked substeps)
+        assert "_smooth_loop" in loop_path
 
 
 def test_planar_rail_end_terminations_match_the_single_envs():
@@ -140,7 +195,7 @@ def test_planar_rail_end_terminations_match_the_single_envs():
     assert "rail_end" in reasons
 
 
-def test_tower_swing_limit_terminations_match_the_single_envs():
+def test_tower_swing_limit_terminations_match_the_single_envs(loop_path):
     # a payload started near the cable's reach, whipped by fast slewing
     kwargs = {"episode_duration": 2.0, "slew_max_speed": 2.0, "slew_max_acceleration": 20.0}
     options = {"swing": (0.0, 1.1, 0.0, 3.0)}
@@ -354,6 +409,38 @@ def test_array_atan2_and_acos_are_maths_bit_for_bit():
     assert got_acos.tobytes() == np.array([math.acos(v) for v in c.tolist()]).tobytes()
 
 
+def _maths_loop(x, y, out):
+    for i in range(x.shape[0]):
+        out[0, i], out[1, i] = math.cos(x[i]), math.sin(x[i])
+        out[2, i], out[3, i] = math.atan2(y[i], x[i]), math.acos(math.sin(y[i]))
+        out[4, i] = math.sqrt(abs(x[i]))
+
+
+@pytest.mark.skipif(not jit.available(), reason="numba is not installed (the fast extra)")
+def test_numbas_maths_functions_are_maths_bit_for_bit():
+    rng = np.random.default_rng(6)
+    y = rng.standard_normal(20_000) * 10.0 ** rng.uniform(-4, 2, 20_000)
+    x = rng.standard_normal(20_000) * 10.0 ** rng.uniform(-4, 2, 20_000)
+    got = np.empty((5, x.size))
+    jit.compiled(_maths_loop)(x, y, got)
+    want = np.empty_like(got)
+    _maths_loop(x, y, want)  # (interpreted: Python's math)
+    assert got.tobytes() == want.tobytes()
+    assert jit.math_function("atan2")(0.3, -2.0) == math.atan2(0.3, -2.0)
+    assert jit.math_function("sqrt")(2.0) == math.sqrt(2.0)
+    with pytest.raises(ValueError, match="name"):
+        jit.math_function("hypot")
+
+
+def test_numpy_only_turns_the_compiled_loops_off():
+    with jit.numpy_only():
+        assert not jit.available() and jit.compiled(_maths_loop) is None
+        with jit.numpy_only():
+            pass
+        assert not jit.available()  # (nested: still in force)
+    assert jit.available() == (jit._numba() is not None)
+
+
 def test_numpy_functions_that_differ_from_math_are_not_used(monkeypatch):
     # a numpy function one ulp off for some inputs (as numpy's SIMD versions can be)
     arctan2 = np.arctan2
@@ -414,8 +501,18 @@ def test_bench_times_the_element_by_element_path_on_request(capsys, monkeypatch)
     numpy_atan2 = planar_physics.numpy_matches_math("atan2")  # (its check maps math's too)
     planar_physics.numpy_matches_math("acos")
     calls.clear()
-    main(argv)  # (restored: numpy's functions again where they match)
+    main([*argv, "--numpy-only"])  # (restored: numpy's functions again where they match)
     assert (math.atan2 in calls) == (not numpy_atan2)
+    assert "numpy path (--numpy-only)" in capsys.readouterr().out
+    assert jit.available() == (jit._numba() is not None)  # (restored)
+
+
+@pytest.mark.skipif(not jit.available(), reason="numba is not installed (the fast extra)")
+def test_bench_says_it_ran_numbas_loops(capsys):
+    from crane_envs.bench import main
+
+    main(["--steps", "200", "--rounds", "1", "--sizes", "8", "--envs", TOWER, "--no-accuracy"])
+    assert "Vector envs with numba's compiled loops (the fast extra)." in capsys.readouterr().out
 
 
 def test_bench_prints_the_vector_columns(capsys):
@@ -484,8 +581,15 @@ def test_train_uses_the_native_vector_env_when_asked(tmp_path):
               out=tmp_path, progress=False)  # fmt: skip
 
 
-@pytest.mark.parametrize("env_id", [PLANAR, TOWER])
-def test_many_cranes_follow_the_single_envs_exactly(env_id):
+def test_many_planar_cranes_follow_the_single_envs_exactly():
+    many_cranes_follow_the_single_envs(PLANAR)
+
+
+def test_many_tower_cranes_follow_the_single_envs_exactly(loop_path):
+    many_cranes_follow_the_single_envs(TOWER)
+
+
+def many_cranes_follow_the_single_envs(env_id):
     # at N = 64 the batched fast paths (every drive ramping, some cruising or
     # reaching their command, the smooth tower substep) meet mixed cases
     vec, ref = native(env_id, n=64), sync(env_id, n=64)
@@ -503,7 +607,7 @@ def test_many_cranes_follow_the_single_envs_exactly(env_id):
 
 def test_ppo_bench_trains_with_the_envs_own_config_on_both_sides():
     pytest.importorskip("stable_baselines3")
-    from agents.bench import bench_config, ppo_timing
+    from agents.bench import bench_config, config_minibatches, ppo_timing
     from agents.train import load_config
 
     cfg = bench_config(TOWER, 64)
@@ -520,6 +624,12 @@ def test_ppo_bench_trains_with_the_envs_own_config_on_both_sides():
     assert bench_config(TOWER, 64, minibatches=4)["batch_size"] == 64 * 1024 // 4
     with pytest.raises(ValueError, match="minibatches"):
         bench_config(TOWER, 64, minibatches=0)
+    # the config's own minibatches per rollout: its 4 envs x n_steps over batch_size 256
+    assert (own["n_envs"], own["n_steps"], own["batch_size"]) == (4, 1024, 256)
+    assert config_minibatches(TOWER) == 16 and config_minibatches(PLANAR) == 8
+    assert config_minibatches(TOWER, {"n_steps": 512}) == 8
+    kept = bench_config(TOWER, 64, minibatches=config_minibatches(TOWER))
+    assert kept["batch_size"] == 64 * 1024 // 16
 
 
 def test_ppo_timing_splits_the_updates_from_the_whole_learn():

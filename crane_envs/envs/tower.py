@@ -11,12 +11,21 @@ import numpy as np
 from crane_envs.envs.base import CraneEnv, PulseReference
 from crane_envs.envs.planar import _range, swing_amplitudes
 from crane_envs.envs.vector import CraneVectorEnv
-from crane_envs.metrics import swing_amplitude_scalar
+from crane_envs.metrics import swing_amplitude_scalar, swing_cosine
 from crane_envs.modal import ModalModel
+from crane_envs.physics import jit
 from crane_envs.physics.checks import MAX_POSITION, real
 from crane_envs.physics.drives import drive_spec
 from crane_envs.physics.fastnp import count_nonzero
-from crane_envs.physics.tower import INPUTS, TowerCraneBatch, TowerCraneConfig, TowerCraneModel
+from crane_envs.physics.tower import (
+    INPUTS,
+    TowerCraneBatch,
+    TowerCraneConfig,
+    TowerCraneModel,
+    jib_components,
+    jib_frame,
+    swing_angle_rate,
+)
 
 __all__ = ["TowerCraneEnv", "TowerCraneVectorEnv"]
 
@@ -490,6 +499,37 @@ class TowerCraneEnv(CraneEnv):
         }
 
 
+def _swing_loop(
+    dx: Any, dy: Any, dz: Any, wx: Any, wy: Any, dzd: Any, c: Any, s: Any, w: Any, ln: Any,
+    g: float, atan2: Any, state: Any, amplitudes: Any,
+) -> None:  # fmt: skip
+    """Each crane's jib-frame swing and amplitudes, as the single env's (numba compiles it).
+
+    ``dx`` to ``dzd``: the batch's relative state, ``c, s`` the slew angle's
+    cosine and sine, ``w`` its rate, ``ln`` the cable lengths, shape (n,)
+    each; writes the radial and tangential angles and rates into ``state``
+    (4, n) and their amplitudes into ``amplitudes`` (2, n).
+    """
+    for i in range(dx.shape[0]):
+        relative = (dx[i], dy[i], dz[i], wx[i], wy[i], dzd[i])
+        radial, tangential, radial_rate, tangential_rate = jib_frame(
+            relative, c[i], s[i], w[i], atan2
+        )
+        state[0, i], state[1, i] = radial, tangential
+        state[2, i], state[3, i] = radial_rate, tangential_rate
+        amplitudes[0, i] = swing_amplitude_scalar(radial, radial_rate, ln[i], g)
+        amplitudes[1, i] = swing_amplitude_scalar(tangential, tangential_rate, ln[i], g)
+
+
+_SWING_FORMULAS = (
+    jib_frame,
+    jib_components,
+    swing_angle_rate,
+    swing_amplitude_scalar,
+    swing_cosine,
+)
+
+
 class TowerCraneVectorEnv(CraneVectorEnv):
     """Native vector env of ``crane_envs/TowerCrane-v0``: ``num_envs`` cranes in one space.
 
@@ -499,7 +539,10 @@ class TowerCraneVectorEnv(CraneVectorEnv):
     env of the same arguments and seed (see :mod:`crane_envs.envs.vector`).
     Observations, actions, rewards and infos (``swing_radial`` and
     ``swing_tangential`` too) are those of the env card, batched over the
-    cranes.
+    cranes. With numba (``pip install "crane-shaping[fast]"``) the common
+    substep and the swing figures run as compiled loops over the cranes,
+    compiled at the first step of a process (about 2 s); the results are the
+    same bit for bit.
     """
 
     env_class = TowerCraneEnv
@@ -516,6 +559,19 @@ class TowerCraneVectorEnv(CraneVectorEnv):
 
     def _after_physics(self) -> None:
         phys = self.physics
+        loop = jit.compiled(_swing_loop, _SWING_FORMULAS)
+        if loop is not None:
+            n = self.num_envs
+            state, amplitudes = np.empty((4, n)), np.empty((2, n))
+            c, s = phys.slew_cos_sin()
+            d = phys.drives
+            loop(
+                *phys.relative_state(), c, s, d[2].velocity, d[4].position, self.config.gravity,
+                jit.math_function("atan2"), state, amplitudes,
+            )  # fmt: skip
+            self._swing_state = (state[0], state[1], state[2], state[3])
+            self._amplitudes = amplitudes
+            return
         angles, rates = phys.jib_frame_swing()  # shape (2, n) each: radial, tangential
         self._swing_state = (angles[0], angles[1], rates[0], rates[1])
         self._amplitudes = swing_amplitudes(

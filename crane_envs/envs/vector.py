@@ -11,6 +11,11 @@ autoreset (the step after an episode ends resets that env, ignores its
 action and returns its first observation with reward 0) and per-env seeding
 (``reset(seed=s)`` seeds env ``i`` with ``s + i``; a list gives each its own).
 
+With numba installed (the ``fast`` extra), the tower's vector env runs its
+common substep and its swing figures as compiled loops over the cranes
+(:mod:`crane_envs.physics.jit`), the same formulas and the same results;
+without it, numpy operations over the cranes.
+
 One implementation serves both kinds of env: the vector env keeps one single
 env per crane, which draws each new episode (``reset``: the move, the raw
 reference, the initial state, from that env's own random generator) and

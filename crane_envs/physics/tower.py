@@ -73,6 +73,7 @@ import pymunk
 from pymunk._chipmunk import lib as _cp
 
 from crane_envs.modal import ModalModel
+from crane_envs.physics import jit
 from crane_envs.physics.checks import (
     LENGTH_RANGE,
     MASS_RANGE,
@@ -699,6 +700,74 @@ class TowerCraneModel:
         return ModalModel([w, w], [z, z], gains, INPUTS, ("radial", "tangential"))
 
 
+def _smooth_loop(
+    q: Any, w: Any, acc: Any, pos: Any, vel: Any, last_acc: Any, end: Any, last_a: Any,
+    c0: Any, s0: Any, dt: float, g: float, zeta: float, sqrt: Any,
+    q1: Any, w1: Any, end1: Any, a1: Any, cs1: Any, h: Any, velocity: Any, force: Any,
+    half_m: float,
+) -> bool:  # fmt: skip
+    """:meth:`TowerCraneBatch._smooth_substep` crane by crane, over floats (numba compiles it).
+
+    The arrays as there (``end`` of shape (9, n)); writes the new drive
+    coordinates and rates ``q1``, ``w1`` (5, n), end kinematics ``end1``
+    (9, n), payload acceleration ``a1`` (2, n), slew cosine and sine ``cs1``
+    (2, n), the payload's half-step velocity ``h`` (2, n) and, once every
+    crane is within the cable's reach, the bodies' ``velocity`` (``h``) and
+    ``force`` (n, 2). Returns False, with no body written,
+    if a swing would leave the reach. The branch and formulas are those of
+    :meth:`TowerCraneModel.step`'s substep.
+    """
+    n = q.shape[1]
+    for i in range(n):
+        a0x, a0y = last_a[0, i], last_a[1, i]
+        changed = False
+        for k in range(5):
+            if acc[k, i] != last_acc[k, i]:
+                changed = True
+        if changed:
+            # same state, new drive accelerations: correct the last acceleration
+            ln = q[4, i]
+            dx, dy = pos[0, i] - end[0, i], pos[1, i] - end[1, i]
+            d_acc = (
+                acc[0, i] - last_acc[0, i], acc[1, i] - last_acc[1, i],
+                acc[2, i] - last_acc[2, i], acc[3, i] - last_acc[3, i],
+                acc[4, i] - last_acc[4, i],
+            )  # fmt: skip
+            dtm = tension_change(dx, dy, d_acc, c0[i], s0[i], q[3, i], ln)
+            a0x, a0y = a0x - dtm * dx / ln, a0y - dtm * dy / ln
+        for k in range(5):
+            q1[k, i] = q[k, i] + (w[k, i] + 0.5 * acc[k, i] * dt) * dt
+            w1[k, i] = w[k, i] + acc[k, i] * dt
+        ps = q1[2, i]
+        c, s = math.cos(ps), math.sin(ps)
+        acc_in = (acc[0, i], acc[1, i], acc[2, i], acc[3, i], acc[4, i])
+        kin = suspension_kinematics(
+            q1[0, i], q1[1, i], w1[0, i], w1[1, i], ps, w1[2, i], q1[3, i], w1[3, i],
+            q1[4, i], w1[4, i], acc_in, c, s,
+        )  # fmt: skip
+        half_x, half_y = 0.5 * a0x * dt, 0.5 * a0y * dt
+        hx, hy = vel[0, i] + half_x, vel[1, i] + half_y
+        px, py = pos[0, i] + hx * dt, pos[1, i] + hy * dt
+        sx, sy, svx, svy = kin[0], kin[1], kin[2], kin[3]
+        dx, dy, wx, wy = px - sx, py - sy, hx + half_x - svx, hy + half_y - svy
+        rho2 = dx * dx + dy * dy
+        if rho2 >= (kin[6] * _SIN_MAX) ** 2:
+            return False
+        ax, ay = tension_acceleration(dx, dy, wx, wy, rho2, kin, zeta, g, sqrt)
+        for k in range(9):
+            end1[k, i] = kin[k]
+        a1[0, i], a1[1, i] = ax, ay
+        cs1[0, i], cs1[1, i] = c, s
+        h[0, i], h[1, i] = hx, hy
+    for i in range(n):
+        velocity[i, 0], velocity[i, 1] = h[0, i], h[1, i]
+        force[i, 0], force[i, 1] = half_m * a1[0, i], half_m * a1[1, i]
+    return True
+
+
+_LOOP_FORMULAS = (suspension_kinematics, tension_acceleration, tension_change)
+
+
 def _with_column(rows: tuple[np.ndarray, ...], i: int, values: Sequence[float]) -> tuple:
     """Return copies of the arrays ``rows`` with element ``i`` of each set to ``values``."""
     out = tuple(row.copy() for row in rows)
@@ -854,7 +923,7 @@ class TowerCraneBatch:
         # the payloads' positions and velocities, shape (2, n) each: x, y
         pos, vel = sp.position.T.copy(), sp.velocity.T.copy()
         last_acc = self._last_acc
-        end = tuple(self._end)
+        end = self._end  # (9, n) rows: an array or a tuple of arrays
         last_a = self._last_a
         has_end = self._has_end
         i = 0
@@ -924,14 +993,31 @@ class TowerCraneBatch:
         nothing changed) if a swing would leave the cable's reach.
         """
         dt = self.dt
+        loop = jit.compiled(_smooth_loop, _LOOP_FORMULAS)
+        if loop is not None:
+            n = self.n
+            end_rows = end if isinstance(end, np.ndarray) else np.array(end)
+            q1, w1, end1 = np.empty((5, n)), np.empty((5, n)), np.empty((9, n))
+            a1, cs1, h = np.empty((2, n)), np.empty((2, n)), np.empty((2, n))
+            sp = self.space
+            if not loop(
+                q, w, acc, pos, vel, last_acc, end_rows, last_a, c, s, dt, self._g,
+                self.config.damping_ratio, jit.math_function("sqrt"), q1, w1, end1, a1, cs1, h,
+                sp.velocity, sp.force, 0.5 * self.config.payload_mass,
+            ):  # fmt: skip
+                return None
+            _space_step(sp._space, dt)
+            return q1, w1, sp.position.T.copy(), sp.velocity.T.copy(), end1, a1, cs1[0], cs1[1]
         a0 = last_a
-        changed = np.logical_or.reduce(acc != last_acc, axis=0)
-        if count_nonzero(changed):
+        differs = acc != last_acc
+        if count_nonzero(differs):
+            changed = np.logical_or.reduce(differs, axis=0)
             # same state, new drive accelerations: correct the last acceleration
             ln = q[4]
             offset = np.array([pos[0] - end[0], pos[1] - end[1]])
             dtm = tension_change(offset[0], offset[1], acc - last_acc, c, s, q[3], ln)
-            a0 = np.where(changed, a0 - dtm * offset / ln, a0)
+            corrected = a0 - dtm * offset / ln
+            a0 = corrected if all_true(changed) else np.where(changed, corrected, a0)
         # advance the drives' coordinates to the end of the substep
         q = q + (w + 0.5 * acc * dt) * dt
         w = w + acc * dt
