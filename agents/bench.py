@@ -10,14 +10,20 @@ one torch thread), for the same number of env steps twice: once on
 ``DummyVecEnv`` of N single envs (each with ``Monitor``, as ``agents.train``
 builds them) and once on the native vector env of N cranes through
 :mod:`agents.vec_env` (with ``VecMonitor``), alternating over the rounds in
-one process. Both sides get the same hyperparameters. The native vector env
+one process (each native vector env runs once, untimed, before: with
+numba, the ``fast`` extra, that compiles its loops). Both sides get the
+same hyperparameters. The native vector env
 steps the registered env as it is, so both sides train without the
 config's ``randomize`` and ``residual`` blocks (the overrides
 ``randomize={} residual=null``, as ``agents.train`` requires for
-``vec_env: native``); ``--hyperparams k=v`` overrides more keys for both,
-and ``--minibatches K`` sets ``batch_size`` to a K-th of each rollout (a
-throughput configuration for many envs: CleanRL's vectorized PPO uses 4
-minibatches and 4 epochs, ``--minibatches 4 --hyperparams n_epochs=4``).
+``vec_env: native``); ``--hyperparams k=v`` overrides more keys for both.
+Each env and N is timed with two settings of ``batch_size``: the config's
+own (256: at N = 64 a rollout is then 128 or 256 minibatches, where the
+config's 4 envs make 8 or 16), and the config's number of minibatches per
+rollout (:func:`config_minibatches`, so ``batch_size`` grows with N, as
+PPO is run on many envs); ``--minibatches K`` times one setting instead, a
+K-th of each rollout per minibatch (CleanRL's vectorized PPO uses 4
+minibatches and 4 epochs: ``--minibatches 4 --hyperparams n_epochs=4``).
 It prints a markdown table of env steps per second of ``model.learn``
 (collection and updates together), the median ratio over the rounds, the
 gradient updates' time per env step (PPO's ``train``, the mean of both
@@ -34,7 +40,7 @@ import time
 from collections.abc import Mapping, Sequence
 from typing import Any
 
-__all__ = ["BENCH_OVERRIDES", "bench_config", "main", "ppo_timing"]
+__all__ = ["BENCH_OVERRIDES", "bench_config", "config_minibatches", "main", "ppo_timing"]
 
 BENCH_OVERRIDES: dict[str, Any] = {"randomize": {}, "residual": None}
 """Overrides of every benchmark config: the native vector env takes neither block."""
@@ -63,6 +69,19 @@ def bench_config(
             raise ValueError(f"minibatches must be an integer >= 1, got {minibatches!r}")
         config["batch_size"] = max(1, int(n_envs) * int(config["n_steps"]) // minibatches)
     return config
+
+
+def config_minibatches(env_id: str, overrides: Mapping[str, Any] | None = None) -> int:
+    """Minibatches per rollout of ``env_id``'s PPO config at its own ``n_envs``.
+
+    ``n_envs * n_steps // batch_size`` of the config (``ppo.yml``'s env block
+    over ``default``, then ``overrides``): 8 for the planar crane (4 envs x 512
+    steps in minibatches of 256), 16 for the tower (4 x 1024 / 256).
+    """
+    from agents.train import load_config
+
+    own = load_config("ppo", env_id, {**BENCH_OVERRIDES, **(overrides or {})})
+    return max(1, int(own["n_envs"]) * int(own["n_steps"]) // int(own["batch_size"]))
 
 
 def ppo_timing(
@@ -156,24 +175,33 @@ def main(argv: Sequence[str] | None = None) -> int:
         "--minibatches",
         type=int,
         default=None,
-        help="split each rollout into this many minibatches (default: the config's batch_size)",
+        help="split each rollout into this many minibatches (default: two settings, the "
+        "config's batch_size and the config's minibatches per rollout)",
     )
     args = parser.parse_args(argv)
     overrides = parse_pairs(args.hyperparams, "--hyperparams")
     started = time.perf_counter()
     lines = [
-        "| env | N | n_steps | batch_size | n_epochs | DummyVecEnv (steps/s) "
+        "| env | N | n_steps | batch_size | minibatches | n_epochs | DummyVecEnv (steps/s) "
         "| native + adapter (steps/s) | ratio | updates (µs per env step) | bound |",
-        "|---|---|---|---|---|---|---|---|---|---|",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
-    for env_id in args.envs:
-        for n in args.sizes:
-            cfg = bench_config(env_id, n, overrides, args.minibatches)
+    from crane_envs.bench import has_vector_env, vector_steps_per_second
+
+    for env_id in args.envs:  # untimed: numba (the fast extra) compiles the vector env's loops
+        if has_vector_env(env_id):
+            vector_steps_per_second(env_id, 2, 0, args.seed)
+    settings: list[int | None] = [args.minibatches]
+    for env_id, n in ((e, n) for e in args.envs for n in args.sizes):
+        if args.minibatches is None:  # the config's batch_size, and its minibatches per rollout
+            settings = [None, config_minibatches(env_id, overrides)]
+        for minibatches in settings:
+            cfg = bench_config(env_id, n, overrides, minibatches)
             dummy, native, ratios, updates, bounds = [], [], [], [], []
             for r in range(args.rounds):
                 seed = args.seed + r
                 (d, d_up), (v, v_up) = (
-                    ppo_timing(env_id, n, kind, args.rollouts, seed, overrides, args.minibatches)
+                    ppo_timing(env_id, n, kind, args.rollouts, seed, overrides, minibatches)
                     for kind in ("dummy", "native")
                 )
                 dummy.append(d)
@@ -182,8 +210,10 @@ def main(argv: Sequence[str] | None = None) -> int:
                 update = 0.5 * (d_up + v_up)  # the same updates on both sides
                 updates.append(update)
                 bounds.append(1.0 / d / update)  # the ratio if collection cost nothing
+            rollout = n * int(cfg["n_steps"])
             lines.append(
                 f"| {env_id.split('/')[-1]} | {n} | {cfg['n_steps']} | {cfg['batch_size']} "
+                f"| {rollout / int(cfg['batch_size']):g} "
                 f"| {cfg['n_epochs']} | {statistics.median(dummy):,.0f} "
                 f"| {statistics.median(native):,.0f} | {statistics.median(ratios):.2f}x "
                 f"| {statistics.median(updates) * 1e6:.0f} | {statistics.median(bounds):.2f}x |"

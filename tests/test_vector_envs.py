@@ -20,8 +20,8 @@ from gymnasium.utils.env_checker import data_equivalence
 from gymnasium.vector import AutoresetMode
 
 import crane_envs  # noqa: F401
-from crane_envs.envs.planar import PlanarCraneVectorEnv
 from crane_envs.envs import tower as tower_envs
+from crane_envs.envs.planar import PlanarCraneVectorEnv
 from crane_envs.envs.tower import TowerCraneVectorEnv
 from crane_envs.physics import jit
 from crane_envs.physics import planar as planar_physics
@@ -132,7 +132,7 @@ def run_both(env_id, kwargs, seed, steps, low=-1.5, high=1.5, options=None):
 
 @pytest.fixture(params=["numpy", "python", "numba"])
 def loop_path(request, monkeypatch):
-    """The tower vector env's per-crane loops: numpy calls, run by Python, compiled by numba.
+    """Run the tower vector env's per-crane loops as numpy calls, by Python or compiled.
 
     ``numpy``: the path without the fast extra (:func:`jit.numpy_only`);
     ``python``: the loops numba would compile, interpreted (with ``math``'s
