@@ -306,7 +306,7 @@ def _vector_path(args: argparse.Namespace) -> str:
             "element (--maths-element-by-element)."
         )
     if numba_available():
-        return "Vector envs with numba's compiled loops (the fast extra)."
+        return "numba installed (the fast extra): the tower's vector env runs compiled loops."
     if args.numpy_only:
         return "Vector envs on their numpy path (--numpy-only)."
     return "Vector envs on their numpy path (numba, the fast extra, is not installed)."

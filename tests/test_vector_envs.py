@@ -512,7 +512,8 @@ def test_bench_says_it_ran_numbas_loops(capsys):
     from crane_envs.bench import main
 
     main(["--steps", "200", "--rounds", "1", "--sizes", "8", "--envs", TOWER, "--no-accuracy"])
-    assert "Vector envs with numba's compiled loops (the fast extra)." in capsys.readouterr().out
+    out = capsys.readouterr().out
+    assert "numba installed (the fast extra): the tower's vector env runs compiled loops." in out
 
 
 def test_bench_prints_the_vector_columns(capsys):
