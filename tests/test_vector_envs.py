@@ -169,7 +169,7 @@ def loop_path(request, monkeypatch):
         (tower_physics._smooth_loop, tower_physics._LOOP_FORMULAS),
         (tower_envs._swing_loop, tower_envs._SWING_FORMULAS),
     ]:
-        assert jit.compiled(loop, formulas).signatures  # compiled, so it ran
+        assert jit.compiled(loop, formulas).signatures  # compiled: run in this process
 
 
 @pytest.mark.parametrize("seed", [0, 11])

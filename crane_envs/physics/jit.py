@@ -15,8 +15,9 @@ substep, :class:`~crane_envs.envs.tower.TowerCraneVectorEnv`'s swing
 figures).
 
 Nothing is imported or compiled at import time: :func:`compiled` imports
-numba and compiles a loop at its first call (about 2 s per process), then
-returns the same compiled function.
+numba at its first call and returns the same compiled function every time;
+numba compiles a loop when it is first run (the tower's two take about 2 s,
+once per process).
 """
 
 from __future__ import annotations
