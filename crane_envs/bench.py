@@ -322,9 +322,12 @@ def _run(args: argparse.Namespace) -> int:
     rates: dict[tuple[str, str], list[float]] = {}
     ratios: dict[tuple[str, str], list[float]] = {}
     cart: list[float] = []
+    warmups: list[str] = []
     for env_id in envs:  # untimed: numba compiles the vector envs' loops once per process
         if has_vector_env(env_id) and sizes:
+            t0 = time.perf_counter()
             vector_steps_per_second(env_id, 2, 0, args.seed)
+            warmups.append(f"{env_id.split('/')[-1]} {time.perf_counter() - t0:.1f} s")
     for r in range(args.rounds):
         seed = args.seed + r
         p = steps_per_second("CartPole-v1", args.steps, seed)
@@ -363,6 +366,12 @@ def _run(args: argparse.Namespace) -> int:
         label = f"{max(sizes)} cranes" if vec and sizes else "single"
         name = env_id.split("/")[-1]
         lines.append(f"| {name} | " + " | ".join(cells) + f" | {mem:.2f} ({label}) |")
+    if warmups:
+        lines += [
+            "",
+            "Untimed warm-up before the rounds (one run of each vector env, N = 2, over an "
+            "episode; with numba it compiles the loops): " + ", ".join(warmups) + ".",
+        ]
     if not args.no_accuracy:
         lines += [
             "",

@@ -541,8 +541,8 @@ class TowerCraneVectorEnv(CraneVectorEnv):
     ``swing_tangential`` too) are those of the env card, batched over the
     cranes. With numba (``pip install "crane-shaping[fast]"``) the common
     substep and the swing figures run as compiled loops over the cranes,
-    compiled at the first step of a process (about 2 s); the results are the
-    same bit for bit.
+    compiled at the first step of a process (2.5 s on a 2-core machine, with
+    numba's import); the results are the same bit for bit.
     """
 
     env_class = TowerCraneEnv

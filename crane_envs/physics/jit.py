@@ -16,7 +16,7 @@ figures).
 
 Nothing is imported or compiled at import time: :func:`compiled` imports
 numba at its first call and returns the same compiled function every time;
-numba compiles a loop when it is first run (the tower's two take about 2 s,
+numba compiles a loop when it is first run (the tower's two took 2.5 s here,
 once per process).
 """
 
