@@ -12,8 +12,9 @@ and its autoreset. Each ratio is the median over the
 rounds of the rate divided by that round's ``CartPole-v1`` rate, so the
 figures survive a machine whose load changes. Each vector env runs once,
 untimed, before the rounds (with numba, the ``fast`` extra, that compiles
-its loops: :mod:`crane_envs.physics.jit`); the caption says which path the
-vector envs took (``--numpy-only`` forces the numpy path).
+its loops: :mod:`crane_envs.physics.jit`), and the table is followed by
+that run's time; the caption says which path the vector envs took
+(``--numpy-only`` forces the numpy path).
 
 The accuracy figures come from a free swing of each model at its default
 physics step, measured against closed forms that do not use the simulation:

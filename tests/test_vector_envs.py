@@ -524,6 +524,7 @@ def test_bench_prints_the_vector_columns(capsys):
     assert "| PlanarCrane-v0 |" in out and "N=8" in out
     row = next(line for line in out.splitlines() if line.startswith("| PlanarCrane-v0"))
     assert row.count("x)") == 2  # single and N=8, each with its ratio
+    assert "Untimed warm-up before the rounds" in out and "PlanarCrane-v0 0." in out
 
 
 # ------------------------------------------------------------------ SB3 adapter
