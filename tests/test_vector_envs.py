@@ -12,6 +12,7 @@ from __future__ import annotations
 import copy
 import math
 import pickle
+import re
 
 import gymnasium as gym
 import numpy as np
@@ -524,7 +525,7 @@ def test_bench_prints_the_vector_columns(capsys):
     assert "| PlanarCrane-v0 |" in out and "N=8" in out
     row = next(line for line in out.splitlines() if line.startswith("| PlanarCrane-v0"))
     assert row.count("x)") == 2  # single and N=8, each with its ratio
-    assert "Untimed warm-up before the rounds" in out and "PlanarCrane-v0 0." in out
+    assert re.search(r"Untimed warm-up before the rounds .*: PlanarCrane-v0 \d+\.\d s\.", out)
 
 
 # ------------------------------------------------------------------ SB3 adapter
