@@ -608,9 +608,8 @@ class DriveBatch:
         rest: NDArray[np.bool_] | None = None  # drives left to advance substep by substep
         self.jumped = False
         if still:
-            # every drive still and commanded to stay still: nothing moves
-            if self.skip_still:
-                return np.zeros((n, self.n)), np.zeros((n, self.n))
+            # every drive still and commanded to stay still: nothing moves (with
+            # skip_still, profile returned the shared zero profile before this)
             if not count_nonzero(np.signbit(self.velocity) | np.signbit(self.command)):
                 # every velocity and command +0.0: Drive.profile only adds +0.0 to
                 # the position (which makes a -0.0 one +0.0)

@@ -288,6 +288,19 @@ def cable_impulse(
     return vx + lam * ux, vy + lam * uy
 
 
+def advance_coordinate(q: Any, w: Any, a: Any, dt: Any) -> tuple[Any, Any]:
+    """Drive coordinate and rate after a substep ``dt`` (s) at constant acceleration ``a``."""
+    return q + (w + 0.5 * a * dt) * dt, w + a * dt
+
+
+def beyond_reach(rho2: Any, ln: Any) -> Any:
+    """Whether a payload offset ``rho2 = dx^2 + dy^2`` (m^2) leaves the reach of cable ``ln``.
+
+    The model's reach ends where the swing reaches :data:`MAX_SWING`.
+    """
+    return rho2 >= (ln * _SIN_MAX) ** 2
+
+
 def relative_height(dx: Any, dy: Any, wx: Any, wy: Any, ln: Any, lr: Any, sqrt: Any) -> tuple:
     """Height of the payload below the suspension point and its rate: ``(dz, dz_dot)``."""
     dz = -sqrt(ln * ln - dx * dx - dy * dy)
@@ -629,16 +642,11 @@ class TowerCraneModel:
                 break
             # advance the drives' coordinates to the end of the substep
             a_bx, a_by, a_ps, a_r, a_l = acc_in
-            bx += (bvx + 0.5 * a_bx * dt) * dt
-            by += (bvy + 0.5 * a_by * dt) * dt
-            ps += (pw + 0.5 * a_ps * dt) * dt
-            r += (rd + 0.5 * a_r * dt) * dt
-            ln += (lr + 0.5 * a_l * dt) * dt
-            bvx += a_bx * dt
-            bvy += a_by * dt
-            pw += a_ps * dt
-            rd += a_r * dt
-            lr += a_l * dt
+            bx, bvx = advance_coordinate(bx, bvx, a_bx, dt)
+            by, bvy = advance_coordinate(by, bvy, a_by, dt)
+            ps, pw = advance_coordinate(ps, pw, a_ps, dt)
+            r, rd = advance_coordinate(r, rd, a_r, dt)
+            ln, lr = advance_coordinate(ln, lr, a_l, dt)
             c, s = cos(ps), sin(ps)
             end = kinematics(bx, by, bvx, bvy, ps, pw, r, rd, ln, lr, acc_in, c, s)
             hx, hy = vx + 0.5 * a0[0] * dt, vy + 0.5 * a0[1] * dt
@@ -674,7 +682,7 @@ class TowerCraneModel:
         sx, sy, svx, svy, _, _, ln, _, _ = kin
         dx, dy, wx, wy = px - sx, py - sy, vx - svx, vy - svy
         rho2 = dx * dx + dy * dy
-        if rho2 >= (ln * _SIN_MAX) ** 2:
+        if beyond_reach(rho2, ln):
             return None
         return tension_acceleration(dx, dy, wx, wy, rho2, kin, zeta, self._g, math.sqrt)
 
@@ -736,8 +744,7 @@ def _smooth_loop(
             dtm = tension_change(dx, dy, d_acc, c0[i], s0[i], q[3, i], ln)
             a0x, a0y = a0x - dtm * dx / ln, a0y - dtm * dy / ln
         for k in range(5):
-            q1[k, i] = q[k, i] + (w[k, i] + 0.5 * acc[k, i] * dt) * dt
-            w1[k, i] = w[k, i] + acc[k, i] * dt
+            q1[k, i], w1[k, i] = advance_coordinate(q[k, i], w[k, i], acc[k, i], dt)
         ps = q1[2, i]
         c, s = math.cos(ps), math.sin(ps)
         acc_in = (acc[0, i], acc[1, i], acc[2, i], acc[3, i], acc[4, i])
@@ -751,7 +758,7 @@ def _smooth_loop(
         sx, sy, svx, svy = kin[0], kin[1], kin[2], kin[3]
         dx, dy, wx, wy = px - sx, py - sy, hx + half_x - svx, hy + half_y - svy
         rho2 = dx * dx + dy * dy
-        if rho2 >= (kin[6] * _SIN_MAX) ** 2:
+        if beyond_reach(rho2, kin[6]):
             return False
         ax, ay = tension_acceleration(dx, dy, wx, wy, rho2, kin, zeta, g, sqrt)
         for k in range(9):
@@ -765,7 +772,13 @@ def _smooth_loop(
     return True
 
 
-_LOOP_FORMULAS = (suspension_kinematics, tension_acceleration, tension_change)
+_LOOP_FORMULAS = (
+    advance_coordinate,
+    beyond_reach,
+    suspension_kinematics,
+    tension_acceleration,
+    tension_change,
+)
 
 
 def _with_column(rows: tuple[np.ndarray, ...], i: int, values: Sequence[float]) -> tuple:
@@ -892,7 +905,7 @@ class TowerCraneBatch:
         sx, sy, svx, svy, _, _, ln, _, _ = kin
         dx, dy, wx, wy = px - sx, py - sy, vx - svx, vy - svy
         rho2 = dx * dx + dy * dy
-        out = rho2 >= (ln * _SIN_MAX) ** 2
+        out = beyond_reach(rho2, ln)
         if count_nonzero(out):
             rho2 = np.where(out, 0.0, rho2)
         ax, ay = tension_acceleration(
@@ -1019,8 +1032,7 @@ class TowerCraneBatch:
             corrected = a0 - dtm * offset / ln
             a0 = corrected if all_true(changed) else np.where(changed, corrected, a0)
         # advance the drives' coordinates to the end of the substep
-        q = q + (w + 0.5 * acc * dt) * dt
-        w = w + acc * dt
+        q, w = advance_coordinate(q, w, acc, dt)
         bx, by, ps, r, ln = q
         bvx, bvy, pw, rd, lr = w
         c, s = np.cos(ps), np.sin(ps)
@@ -1101,14 +1113,11 @@ class TowerCraneBatch:
                 a0y = np.where(changed, last_a[1] - dtm * dy / ln, a0y)
             # advance the drives' coordinates to the end of the substep
             a_bx, a_by, a_ps, a_r, a_l = acc_in
-            bx = bx + (bvx + 0.5 * a_bx * dt) * dt
-            by = by + (bvy + 0.5 * a_by * dt) * dt
-            ps = ps + (pw + 0.5 * a_ps * dt) * dt
-            r = r + (rd + 0.5 * a_r * dt) * dt
-            ln = ln + (lr + 0.5 * a_l * dt) * dt
-            bvx, bvy, pw, rd, lr = (
-                bvx + a_bx * dt, bvy + a_by * dt, pw + a_ps * dt, rd + a_r * dt, lr + a_l * dt
-            )  # fmt: skip
+            bx, bvx = advance_coordinate(bx, bvx, a_bx, dt)
+            by, bvy = advance_coordinate(by, bvy, a_by, dt)
+            ps, pw = advance_coordinate(ps, pw, a_ps, dt)
+            r, rd = advance_coordinate(r, rd, a_r, dt)
+            ln, lr = advance_coordinate(ln, lr, a_l, dt)
             c, s = np.cos(ps), np.sin(ps)
             new_end = suspension_kinematics(bx, by, bvx, bvy, ps, pw, r, rd, ln, lr, acc_in, c, s)
             hx, hy = vx + 0.5 * a0x * dt, vy + 0.5 * a0y * dt
