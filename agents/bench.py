@@ -191,10 +191,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     for env_id in args.envs:  # untimed: numba (the fast extra) compiles the vector env's loops
         if has_vector_env(env_id):
             vector_steps_per_second(env_id, 2, 0, args.seed)
-    settings: list[int | None] = [args.minibatches]
     for env_id, n in ((e, n) for e in args.envs for n in args.sizes):
-        if args.minibatches is None:  # the config's batch_size, and its minibatches per rollout
-            settings = [None, config_minibatches(env_id, overrides)]
+        # by default the config's batch_size, and its minibatches per rollout
+        settings = (
+            [None, config_minibatches(env_id, overrides)]
+            if args.minibatches is None
+            else [args.minibatches]
+        )
         for minibatches in settings:
             cfg = bench_config(env_id, n, overrides, minibatches)
             dummy, native, ratios, updates, bounds = [], [], [], [], []
