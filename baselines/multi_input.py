@@ -59,6 +59,7 @@ from typing import Any, Literal, Protocol
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+from threadpoolctl import threadpool_limits
 
 from baselines._validation import check_frequencies, check_zeta
 from baselines.shapers import (
@@ -72,6 +73,10 @@ from baselines.shapers import (
 )
 
 __all__ = [
+    "DEGENERATE_AMPLITUDE",
+    "MAX_DERIVATIVES",
+    "MAX_IMPULSES",
+    "MAX_STARTS",
     "InfeasibleShaperError",
     "ModalModelLike",
     "MultiInputShaper",
@@ -87,6 +92,24 @@ __all__ = [
 ]
 
 FloatArray = NDArray[np.float64]
+
+MAX_STARTS = 1000
+"""Largest ``n_starts`` of :func:`solve_multi_input` (each start is one SLSQP run,
+milliseconds to tens of milliseconds)."""
+
+MAX_IMPULSES = 50
+"""Largest number of impulses per input :func:`solve_multi_input` accepts."""
+
+MAX_DERIVATIVES = 10
+"""Largest number of derivative constraints per mode :func:`solve_multi_input` accepts."""
+
+DEGENERATE_AMPLITUDE = 1e3
+"""A solution whose impulses exceed this many times their input's scale (its
+amplitude bound, its rigid-body displacement, or the amplitude that forces the
+modes as much as the move does) is degenerate and never returned: the
+minimum-duration problem with more impulses than constraints and no amplitude
+bounds has no minimum, its infimum being impulses of unbounded size at
+vanishing spacing."""
 
 
 class ModalModelLike(Protocol):
@@ -744,7 +767,7 @@ def mi_zvd(
 
 @dataclass(frozen=True)
 class MultiInputSolution:
-    """Result of :func:`solve_multi_input`.
+    r"""Result of :func:`solve_multi_input`.
 
     Attributes
     ----------
@@ -753,8 +776,12 @@ class MultiInputSolution:
     residuals : mapping of str to float
         Every constraint's residual on the returned sequences:
         ``"<mode>/d<j>/cos"`` and ``".../sin"`` (vibration, j = 0, and
-        derivative constraints, relative to the total modal impulse
-        magnitude), ``"rigid/<input>"`` (sum minus the requested value, in
+        derivative constraints, as fractions of the net modal forcing
+        :math:`|\sum_{k,i} b^l_k A_{k,i}|`, so that the two vibration
+        entries of a mode are the components of
+        :func:`multi_input_residual_vibration`; a mode the net move does not
+        force is measured against :math:`\sum_{k,i} |b^l_k A_{k,i}|`),
+        ``"rigid/<input>"`` (sum minus the requested value, in
         input units per reference unit), ``"bounds"`` (largest amplitude bound
         violation, >= 0 means violated by that much) and ``"order"`` (largest
         negative gap between successive times, s).
@@ -932,6 +959,10 @@ class _Problem:
         )
         return float(max(np.max(np.abs(f)), np.max(np.maximum(-g, 0.0), initial=0.0), bnd.max()))
 
+    def degenerate(self, x: FloatArray) -> bool:
+        """Whether ``x`` has an impulse over :data:`DEGENERATE_AMPLITUDE` times its scale."""
+        return bool(np.max(np.abs(x[: self.n])) > DEGENERATE_AMPLITUDE)
+
     def solve(self, x0: FloatArray) -> Any:
         cons = [
             {"type": "eq", "fun": self.eq, "jac": self.eq_jac},
@@ -1034,29 +1065,32 @@ def solve_multi_input(
     derivative, i.e. robustness, constraints of ZVD-type shapers). It is
     solved with SLSQP (:func:`scipy.optimize.minimize`) with analytic
     Jacobians from ``n_starts`` starting points (one deterministic, the rest
-    drawn from ``seed``); the shortest start that meets every constraint to
-    ``tol`` is returned.
+    drawn from ``seed``); the shortest start whose returned sequences meet
+    every constraint to ``tol`` (evaluated on those sequences, after the
+    conversion to physical units) and are not degenerate is returned.
 
     Parameters
     ----------
     modal_model : ModalModelLike
         The system (frequencies in rad/s, damping ratios, gains :math:`b^l_k`).
     n_impulses : mapping of str to int, or sequence of int
-        Number of impulses per input; 0 (or an input missing from the
-        mapping) leaves that input unused.
+        Number of impulses per input, in [0, :data:`MAX_IMPULSES`]; 0 (or an
+        input missing from the mapping) leaves that input unused.
     rigid_body : mapping or sequence of float, optional
         Requested sum :math:`r_k` of each input's amplitudes, its displacement
         per unit reference displacement. Default: 1 for the first input with
         impulses, 0 for the others.
     derivatives : int or sequence of int, optional
-        Number of derivative constraints :math:`D_l` per constrained mode
-        (0: zero vibration only; 1: ZVD-like robustness).
+        Number of derivative constraints :math:`D_l` per constrained mode,
+        in [0, :data:`MAX_DERIVATIVES`] (0: zero vibration only; 1: ZVD-like
+        robustness).
     amplitude_bounds : (float, float), or mapping/sequence of them, optional
         Bounds :math:`(A^{lo}_k, A^{hi}_k)` on every impulse of an input (one
         pair for all inputs, or one per input; ``-inf``/``inf`` allowed).
         Default unbounded. Without bounds the minimum may not exist when
         there are more impulses than constraints (the duration shrinks as
-        the amplitudes grow).
+        the amplitudes grow): a start that reaches impulses over
+        :data:`DEGENERATE_AMPLITUDE` times the input's scale is rejected.
     modes : sequence of int or str, optional
         Modes to constrain (default all).
     fixed_start : collection of str or int, optional
@@ -1064,14 +1098,18 @@ def solve_multi_input(
         primary). Otherwise all times are free and the earliest is shifted
         to 0.
     n_starts : int, optional
-        Number of starting points, >= 1.
+        Number of starting points, in [1, :data:`MAX_STARTS`]; the run time
+        grows with it (one SLSQP run each).
     seed : int, optional
         Seed of the random starts (the result is deterministic).
     max_duration : float, optional
         Upper bound on the duration in s (default four times the duration
         of the convolved single-input ZV-D\ :sup:`D` shapers).
     tol : float, optional
-        Largest scaled constraint residual accepted, > 0.
+        Largest constraint residual accepted, in (0, 1): both the
+        optimizer's scaled residual and every entry of the returned
+        :attr:`MultiInputSolution.residuals`, which are evaluated anew on the
+        returned sequences.
 
     Returns
     -------
@@ -1098,8 +1136,14 @@ def solve_multi_input(
     counts_raw = _per_input(n_impulses, modal_model, "n_impulses", lambda i: 0, 0)
     counts: list[int] = []
     for name, c in zip(modal_model.input_names, counts_raw, strict=True):
-        if isinstance(c, bool) or not isinstance(c, (int, np.integer)) or c < 0:
-            raise ValueError(f"n_impulses[{name!r}] must be an integer >= 0, got {c!r}")
+        if (
+            isinstance(c, bool)
+            or not isinstance(c, (int, np.integer))
+            or not 0 <= c <= MAX_IMPULSES
+        ):
+            raise ValueError(
+                f"n_impulses[{name!r}] must be an integer in [0, {MAX_IMPULSES}], got {c!r}"
+            )
         counts.append(int(c))
     if sum(counts) == 0:
         raise ValueError("n_impulses must request at least one impulse")
@@ -1132,8 +1176,8 @@ def solve_multi_input(
             raise ValueError(
                 f"derivatives must have {len(mode_idx)} entries (one per mode), got {len(derivs)}"
             )
-    if any(d < 0 for d in derivs):
-        raise ValueError(f"derivatives must be >= 0, got {derivatives!r}")
+    if any(not 0 <= d <= MAX_DERIVATIVES for d in derivs):
+        raise ValueError(f"derivatives must lie in [0, {MAX_DERIVATIVES}], got {derivatives!r}")
     bnd_arr = None if amplitude_bounds is None else amplitude_bounds
     if bnd_arr is not None and not isinstance(bnd_arr, Mapping):
         try:
@@ -1172,16 +1216,20 @@ def solve_multi_input(
     for f in fixed:
         if counts[f] == 0:
             raise ValueError(f"fixed_start input {modal_model.input_names[f]!r} has no impulses")
-    if isinstance(n_starts, bool) or not isinstance(n_starts, (int, np.integer)) or n_starts < 1:
-        raise ValueError(f"n_starts must be an integer >= 1, got {n_starts!r}")
+    if (
+        isinstance(n_starts, bool)
+        or not isinstance(n_starts, (int, np.integer))
+        or not 1 <= n_starts <= MAX_STARTS
+    ):
+        raise ValueError(f"n_starts must be an integer in [1, {MAX_STARTS}], got {n_starts!r}")
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
         raise ValueError(f"seed must be an integer >= 0, got {seed!r}")
     try:
-        tol_ok = math.isfinite(tol) and tol > 0.0
+        tol_ok = 0.0 < tol < 1.0
     except TypeError:
         tol_ok = False
-    if not tol_ok:
-        raise ValueError(f"tol must be finite and > 0, got {tol!r}")
+    if isinstance(tol, bool) or not tol_ok:
+        raise ValueError(f"tol must lie in (0, 1), got {tol!r}")
     for i, name in enumerate(modal_model.input_names):
         if counts[i] == 0 and rigid[i] != 0.0:
             raise InfeasibleShaperError(
@@ -1236,11 +1284,46 @@ def solve_multi_input(
     prob = _Problem(gains, omegas, zetas, derivs, counts, rigid, bounds, alphas, fixed, theta_max)
     theta0 = min(t_conv * prob.omega_ref, theta_max)
 
+    # Small dense products, thousands of them: single-threaded BLAS (threads
+    # cost more than they give, and spin against other processes).
+    with threadpool_limits(limits=1, user_api="blas"):
+        return _solve(
+            prob,
+            theta0,
+            modal_model,
+            counts,
+            alphas,
+            fixed,
+            mode_idx_all,
+            derivs_all,
+            rigid,
+            bounds,
+            n_starts,
+            seed,
+            tol,
+        )
+
+
+def _solve(
+    prob: _Problem,
+    theta0: float,
+    modal_model: ModalModelLike,
+    counts: list[int],
+    alphas: FloatArray,
+    fixed: list[int],
+    mode_idx_all: list[int],
+    derivs_all: dict[int, int],
+    rigid: FloatArray,
+    bounds: list[tuple[float, float]],
+    n_starts: int,
+    seed: int,
+    tol: float,
+) -> MultiInputSolution:
+    """Run the starts of :func:`solve_multi_input` and return the shortest good one."""
     rng = np.random.default_rng(seed)
-    best_x: FloatArray | None = None
-    best_msg = ""
+    best: tuple[float, MultiInputShaper, dict[str, float], str] | None = None
     best_inf = math.inf
-    n_feasible = 0
+    n_feasible = n_degenerate = 0
     for s in range(int(n_starts)):
         x0 = prob.start(None if s == 0 else rng, theta0)
         res = prob.solve(x0)
@@ -1249,23 +1332,69 @@ def solve_multi_input(
         if tol < inf < 1e-4:
             x = prob.polish(x)
             inf = prob.infeasibility(x)
-        best_inf = min(best_inf, inf)
         if inf > tol:
+            best_inf = min(best_inf, inf)
+            continue
+        if prob.degenerate(x):
+            n_degenerate += 1
+            continue
+        # What is reported and accepted is the returned shaper's own evaluation.
+        mis = _shapers_of(prob, x, modal_model, counts, alphas, fixed)
+        residuals = _residuals(
+            mis, modal_model, mode_idx_all, [derivs_all[m] for m in mode_idx_all], rigid, bounds
+        )
+        worst = max(abs(v) for v in residuals.values())
+        if not worst <= tol:
+            best_inf = min(best_inf, worst)
             continue
         n_feasible += 1
-        if best_x is None or x[-1] < best_x[-1] - 1e-12:
-            best_x, best_msg = x, str(res.message)
-    if best_x is None:
+        if best is None or x[-1] < best[0] - 1e-12:
+            best = (float(x[-1]), mis, residuals, str(res.message))
+    if best is None:
+        if n_degenerate:
+            others = (
+                f" (best residual of the others {best_inf:.3g} > tol = {tol:g})"
+                if n_degenerate < n_starts
+                else ""
+            )
+            raise InfeasibleShaperError(
+                f"{n_degenerate} of {n_starts} starts met the constraints only with impulses over "
+                f"{DEGENERATE_AMPLITUDE:g} times their input's scale, a degenerate sequence"
+                f"{others}: without amplitude bounds the duration shrinks as the amplitudes "
+                "grow; give amplitude_bounds"
+            )
+        unbounded = [
+            modal_model.input_names[i]
+            for i in prob.used
+            if not (math.isfinite(bounds[i][0]) and math.isfinite(bounds[i][1]))
+        ]
+        hint = (
+            f"; inputs {unbounded} have no amplitude bounds, where the problem may have no "
+            "minimum: give amplitude_bounds"
+            if unbounded
+            else ""
+        )
         raise InfeasibleShaperError(
             f"no start met the constraints (best scaled residual {best_inf:.3g} > tol = {tol:g} "
             f"after {n_starts} starts): the requested impulses cannot cancel the modes within "
-            "the bounds"
+            f"the bounds{hint}"
         )
+    _, mis, residuals, message = best
+    return MultiInputSolution(mis, residuals, message, int(n_starts), n_feasible)
 
-    # Back to physical units: amplitudes per input, times in s, earliest at 0.
+
+def _shapers_of(
+    prob: _Problem,
+    x: FloatArray,
+    modal_model: ModalModelLike,
+    counts: list[int],
+    alphas: FloatArray,
+    fixed: list[int],
+) -> MultiInputShaper:
+    """Return the sequences of a solution vector in physical units (times in s from 0)."""
     n = prob.n
-    amps = best_x[:n] * alphas[prob.owner]
-    times = best_x[n : 2 * n] / prob.omega_ref
+    amps = x[:n] * alphas[prob.owner]
+    times = x[n : 2 * n] / prob.omega_ref
     times = np.maximum(times - times.min(), 0.0) if not fixed else np.maximum(times, 0.0)
     out: dict[str, Shaper] = {}
     t_scale = max(float(times.max()), 1e-300)
@@ -1284,11 +1413,7 @@ def solve_multi_input(
         if t[0] < 1e-12 * t_scale:
             t[0] = 0.0
         out[name] = _shaper_from(a, t)
-    mis = MultiInputShaper(out)
-    residuals = _residuals(
-        mis, modal_model, mode_idx_all, [derivs_all[m] for m in mode_idx_all], rigid, bounds
-    )
-    return MultiInputSolution(mis, residuals, best_msg, int(n_starts), n_feasible)
+    return MultiInputShaper(out)
 
 
 def _residuals(
@@ -1309,9 +1434,14 @@ def _residuals(
         a = np.concatenate([g * s.amplitudes for g, s in zip(b, mis.shapers, strict=True)])
         t = np.concatenate([s.times for s in mis.shapers])
         name = model.mode_names[l_]
+        # Relative to the net modal forcing, the unshaped command's (as
+        # multi_input_residual_vibration); a mode the net move does not force
+        # is measured against the sequence's total modal impulse instead.
+        net = abs(float(np.sum(a)))
+        size = net if net > 0.0 else float(np.sum(np.abs(a)))
         for d in range(d_max + 1):
             weight = (w * t) ** d * np.exp(z * w * t)
-            scale = float(np.sum(np.abs(a)) * max(1.0, w * tn) ** d * math.exp(z * w * tn))
+            scale = size * max(1.0, w * tn) ** d * math.exp(z * w * tn)
             scale = scale if scale > 0.0 else 1.0
             out[f"{name}/d{d}/cos"] = float(np.sum(a * weight * np.cos(wd * t))) / scale
             out[f"{name}/d{d}/sin"] = float(np.sum(a * weight * np.sin(wd * t))) / scale

@@ -52,27 +52,32 @@ References
 
 from __future__ import annotations
 
+import functools
 import math
 import warnings
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from functools import lru_cache
 from types import MappingProxyType
-from typing import Any, overload
+from typing import Any, TypeVar, overload
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy import optimize
+from threadpoolctl import threadpool_limits
 
 from baselines._validation import check_fraction, check_frequencies, check_positive, check_zeta
 
 __all__ = [
+    "MAX_CURVE_POINTS",
+    "MAX_SI_IMPULSES",
     "SHAPERS",
     "InfeasibleShaperError",
     "InsensitivityBand",
     "SensitivityCurve",
     "Shaper",
     "VectorDiagram",
+    "cache_clear",
     "convolve",
     "ei",
     "ei2hump",
@@ -96,9 +101,33 @@ __all__ = [
 
 FloatArray = NDArray[np.float64]
 
+_F = TypeVar("_F", bound=Callable[..., Any])
+
+
+def _single_threaded_blas(fn: _F) -> _F:
+    """Run ``fn`` with single-threaded BLAS (threadpoolctl, set per call and restored after).
+
+    The solved shapers' optimizers multiply small dense matrices: BLAS
+    threads cost more than they give there, and on a busy machine they spin
+    against the other processes for the cores.
+    """
+
+    @functools.wraps(fn)
+    def wrapper(*args: Any, **kwargs: Any) -> Any:
+        with threadpool_limits(limits=1, user_api="blas"):
+            return fn(*args, **kwargs)
+
+    return wrapper  # type: ignore[return-value]
+
+
 #: Largest number of derivative constraints of :func:`zvdn` (its binomial amplitudes
 #: stay within the float range).
 _ZVDN_MAX = 1000
+MAX_SI_IMPULSES = 30
+"""Largest ``max_impulses`` of :func:`si` and :func:`si_band` (the linear program
+searches durations up to that many periods on a grid that grows with it)."""
+MAX_CURVE_POINTS = 100_000
+"""Largest ``n_points`` of :func:`sensitivity_curve`."""
 #: Relative tolerance under which two impulse times are merged into one.
 _MERGE_RTOL = 1e-12
 #: Relative excess over the tolerance that an SI shaper's vibration may reach in its band.
@@ -472,7 +501,7 @@ def sensitivity_curve(
     ratio_range : tuple of float, optional
         Smallest and largest ratio :math:`r = \omega/\omega_m`, ``0 <= lo < hi``.
     n_points : int, optional
-        Number of evenly spaced ratios, >= 2.
+        Number of evenly spaced ratios, in [2, :data:`MAX_CURVE_POINTS`].
 
     Returns
     -------
@@ -487,8 +516,11 @@ def sensitivity_curve(
         raise ValueError(f"ratio_range must be (lo, hi), got {ratio_range!r}") from None
     if not (math.isfinite(lo) and math.isfinite(hi) and 0.0 <= lo < hi):
         raise ValueError(f"ratio_range must satisfy 0 <= lo < hi, got {ratio_range!r}")
-    if isinstance(n_points, bool) or not isinstance(n_points, (int, np.integer)) or n_points < 2:
-        raise ValueError(f"n_points must be an integer >= 2, got {n_points!r}")
+    integer = isinstance(n_points, (int, np.integer)) and not isinstance(n_points, bool)
+    if not integer or not 2 <= n_points <= MAX_CURVE_POINTS:
+        raise ValueError(
+            f"n_points must be an integer in [2, {MAX_CURVE_POINTS}], got {n_points!r}"
+        )
     _check_span(hi * w0, shaper, "ratio_range[1] * omega")
     r = np.linspace(lo, hi, int(n_points))
     w = r * w0
@@ -1050,6 +1082,7 @@ def _continuation(
 
 
 @lru_cache(maxsize=256)
+@_single_threaded_blas
 def _hump_normalized(kind: str, zeta: float, vtol: float) -> tuple[tuple[float, ...], ...]:
     """EI-family amplitudes and impulse angles (rad at w_m = 1 rad/s) for one (zeta, vtol)."""
     spec, closed = _HUMP_SPECS[kind]
@@ -1265,6 +1298,7 @@ def _solve_um_at(zeta: float, x0: FloatArray, n_der: int) -> FloatArray | None:
 
 
 @lru_cache(maxsize=256)
+@_single_threaded_blas
 def _um_normalized(kind: str, zeta: float) -> tuple[float, ...]:
     """UM impulse angles (rad at w_m = 1 rad/s)."""
     if kind == "um_zv":
@@ -1587,6 +1621,7 @@ def _si_polish(
 
 
 @lru_cache(maxsize=64)
+@_single_threaded_blas
 def _si_normalized(
     zeta: float, vtol: float, lo: float, hi: float, max_impulses: int
 ) -> tuple[tuple[float, ...], tuple[float, ...]]:
@@ -1666,7 +1701,8 @@ def si_band(
     vtol : float, optional
         Vibration tolerance, in (0, 1).
     max_impulses : int, optional
-        Largest number of impulses, >= 2.
+        Largest number of impulses, in [2, :data:`MAX_SI_IMPULSES`]; the
+        run time grows with it.
 
     Returns
     -------
@@ -1684,12 +1720,11 @@ def si_band(
         raise ValueError(f"omega_high must be > omega_low, got {omega_low!r}, {omega_high!r}")
     z = check_zeta(zeta)
     v = check_fraction(vtol, "vtol")
-    if (
-        isinstance(max_impulses, bool)
-        or not isinstance(max_impulses, (int, np.integer))
-        or max_impulses < 2
-    ):
-        raise ValueError(f"max_impulses must be an integer >= 2, got {max_impulses!r}")
+    integer = isinstance(max_impulses, (int, np.integer)) and not isinstance(max_impulses, bool)
+    if not integer or not 2 <= max_impulses <= MAX_SI_IMPULSES:
+        raise ValueError(
+            f"max_impulses must be an integer in [2, {MAX_SI_IMPULSES}], got {max_impulses!r}"
+        )
     w = 0.5 * (lo + hi)
     amps, taus = _si_normalized(z, v, lo / w, hi / w, int(max_impulses))
     with np.errstate(over="ignore"):
@@ -1728,7 +1763,8 @@ def si(
     insensitivity : float, optional
         Requested normalized band width :math:`I`, in (0, 2).
     max_impulses : int, optional
-        Largest number of impulses, >= 2.
+        Largest number of impulses, in [2, :data:`MAX_SI_IMPULSES`]; the
+        run time grows with it.
 
     Returns
     -------
@@ -1772,6 +1808,17 @@ SHAPERS: Mapping[str, ShaperFunction] = MappingProxyType(
     }
 )
 """All single-input shaper functions by name; each is called as ``f(omega, zeta, ...)``."""
+
+
+def cache_clear() -> None:
+    """Forget the cached designs of the solved shapers (EI family, UM, SI).
+
+    The solved shapers are computed once per (damping, tolerance, band) and
+    cached; clearing makes the next call design again (for timing, or to
+    free memory).
+    """
+    for fn in (_hump_normalized, _um_normalized, _si_normalized):
+        fn.cache_clear()
 
 
 def get_shaper(name: str) -> ShaperFunction:

@@ -4,8 +4,10 @@ Contract: every function either returns a shaper whose amplitudes and times
 are finite (times ascending from 0, single-input shapers summing to one) or
 raises ``ValueError``/``TypeError`` (``InfeasibleShaperError`` is a
 ``ValueError``; an unknown input or mode *name* is a ``KeyError``, as
-documented), never another exception, a warning, a hang (the profile's
-deadline) or a NaN.
+documented), never another exception, a warning, a hang (pytest-timeout) or
+a NaN. Arguments that set the amount of work (``n_starts``, impulse counts,
+``max_impulses``) are drawn small or beyond their documented upper bounds, so
+that no example runs an optimizer for seconds.
 """
 
 from __future__ import annotations
@@ -32,6 +34,9 @@ ANYTHING = st.one_of(
     st.sampled_from(["1.0", "0.1", [1.0], (0.5, 0.5), {"a": 1}, 1 + 1j, np.float32(2.0)]),
 )
 """Any argument value a caller might pass, valid or not."""
+
+NOT_AN_INTEGER = ANYTHING.filter(lambda v: not isinstance(v, int) or isinstance(v, bool))
+"""Any argument value but a Python int (for arguments whose valid integers cost work)."""
 
 CLOSED_FORM = ("zv", "zvd", "zvdd", "mzv")
 SOLVED = ("ei", "ei2hump", "ei3hump", "um_zv", "um_zvd")
@@ -96,7 +101,7 @@ def test_zvdn_takes_a_bounded_integer_number_of_derivatives(n, omega):
 @given(
     omega=st.floats(0.5, 5.0),
     insensitivity=ANYTHING | st.floats(0.05, 0.6),
-    max_impulses=st.integers(-1, 4) | ANYTHING,
+    max_impulses=st.integers(-1, 4) | st.integers(shapers.MAX_SI_IMPULSES + 1) | NOT_AN_INTEGER,
 )
 def test_si_returns_a_finite_shaper_or_a_clear_error(omega, insensitivity, max_impulses):
     try:
@@ -223,7 +228,7 @@ def test_mi_zv_and_mi_zvd_cancel_the_mode_or_give_a_clear_error(
     derivatives=st.integers(0, 1) | ANYTHING,
     bounds=st.none() | st.tuples(st.floats(-3.0, 0.0), st.floats(0.5, 3.0)) | ANYTHING,
     tol=st.just(1e-9) | ANYTHING,
-    n_starts=st.integers(1, 2) | ANYTHING,
+    n_starts=st.integers(1, 2) | st.integers(multi_input.MAX_STARTS + 1) | NOT_AN_INTEGER,
     seed=st.integers(0, 5) | ANYTHING,
 )
 def test_the_general_solver_meets_its_constraints_or_gives_a_clear_error(
@@ -242,14 +247,69 @@ def test_the_general_solver_meets_its_constraints_or_gives_a_clear_error(
         )
     except ERRORS:
         return
-    assert sol.max_residual <= 1e-6
-    for _, s in sol.shaper.items():
-        assert np.all(np.isfinite(s.amplitudes)) and np.all(np.isfinite(s.times))
+    check_general_solution(sol, model, tol)
+
+
+def check_general_solution(sol: multi_input.MultiInputSolution, model: ModalModel, tol: float):
+    """Check what a returned solution promises, independently of the solver's own figures."""
+    assert 0.0 < tol < 1.0
+    assert sol.max_residual <= tol
     mis = sol.shaper
+    for _, s in mis.items():
+        assert np.all(np.isfinite(s.amplitudes)) and np.all(np.isfinite(s.times))
     for m in range(model.n_modes):
         combined = mis.combined(model, m)
-        if combined.dc_gain != 0.0 and np.any(model.input_gains[m, np.asarray(counts) > 0]):
-            assert multi_input.multi_input_residual_vibration(mis, model, m) < 1e-6
+        if combined.dc_gain == 0.0:
+            continue
+        # the mode's vibration, from the shaper alone (its cos and sin residuals are <= tol)
+        assert multi_input.multi_input_residual_vibration(mis, model, m) <= math.sqrt(2) * tol
+        # not a degenerate sequence: no modal impulse is orders of magnitude over the net
+        modal = np.abs(combined.amplitudes).max()
+        assert modal <= 2 * multi_input.DEGENERATE_AMPLITUDE * np.abs(model.input_gains[m]).sum()
+
+
+@pytest.mark.parametrize(
+    ("frequency", "gains", "counts", "seed"),
+    [
+        # One mode and three inputs, two of them acting identically, no amplitude bounds, one
+        # start: the optimizer's answer was impulses of 1.7e11 at 1e-7 s spacing, reported with
+        # a residual of 3.6e-17 while the sequences left 3.2e-5 of the vibration.
+        (
+            10.997160511997258,
+            [3.773741223951993, 3.773741223951993, 10.861221666103416],
+            [2, 3, 0],
+            1,
+        ),
+        # The same degeneracy on other gains: 2e10 impulses, residual 3e-17 reported, 2.6e-6 left.
+        (
+            10.625434751677616,
+            [11.652544020404232, 11.652544020404232, -16.271806212891015],
+            [3, 0, 2],
+            3,
+        ),
+        # Every impulse merged away: the returned shaper was one unit impulse (all the vibration
+        # left, residual 1.0 reported) although the optimizer's vector met its constraints.
+        (
+            6.217313308381195,
+            [-11.584207290915721, -11.584207290915721, -5.44714314340202],
+            [1, 1, 3],
+            1,
+        ),
+    ],
+)
+def test_the_general_solver_never_returns_a_degenerate_sequence(frequency, gains, counts, seed):
+    model = ModalModel([frequency], [0.0], [gains], ["u0", "u1", "u2"])
+    try:
+        sol = multi_input.solve_multi_input(model, counts, n_starts=1, seed=seed)
+    except shapers.InfeasibleShaperError as exc:
+        assert "give amplitude_bounds" in str(exc)
+    else:
+        check_general_solution(sol, model, 1e-9)
+    # bounded, the same problem has a proper answer
+    sol = multi_input.solve_multi_input(
+        model, counts, n_starts=1, seed=seed, amplitude_bounds=(-3.0, 3.0)
+    )
+    check_general_solution(sol, model, 1e-9)
 
 
 @pytest.mark.parametrize(
@@ -259,6 +319,11 @@ def test_the_general_solver_meets_its_constraints_or_gives_a_clear_error(
         {"seed": -1},
         {"seed": "x"},
         {"n_starts": "x"},
+        {"n_starts": multi_input.MAX_STARTS + 1},
+        {"n_impulses": [multi_input.MAX_IMPULSES + 1, 2]},
+        {"derivatives": multi_input.MAX_DERIVATIVES + 1},
+        {"tol": 1.0},
+        {"tol": True},
         {"derivatives": [1.5]},
         {"derivatives": "a"},
         {"amplitude_bounds": "ab"},
@@ -271,8 +336,9 @@ def test_the_general_solver_meets_its_constraints_or_gives_a_clear_error(
 def test_solver_argument_errors_name_the_argument(kwargs):
     model = ModalModel([2.0], [0.0], [[4.0, -8.0]], ["x1", "theta"])
     name = next(iter(kwargs))
+    kwargs = {"n_impulses": [1, 2], **kwargs}
     with pytest.raises(ERRORS, match=name):
-        multi_input.solve_multi_input(model, [1, 2], **kwargs)
+        multi_input.solve_multi_input(model, **kwargs)
 
 
 MODEL = ModalModel([2.0], [0.0], [[4.0, -8.0]], ["x1", "theta"])
