@@ -190,20 +190,14 @@ def test_two_trial_sweep_end_to_end_on_a_local_ray(tmp_path):
 
     path = _write(tmp_path, _tiny("e2e"))
     out = tmp_path / "out"
-    t0 = time.perf_counter()
     code = S.main([str(path), "--out", str(out), "--num-cpus", "2", "--quiet"])
-    seconds = time.perf_counter() - t0
     assert code == 0
-    # the time is reported, not asserted (speed lives in benchmarks, not timed tests);
-    # a generous bound still catches a hang
-    print(f"2-trial sweep end to end: {seconds:.1f} s")
-    assert seconds < 900, f"the 2-trial sweep took {seconds:.0f} s"
     assert not ray.is_initialized()
-    # the sweep's Ray is gone: no raylet or GCS server left behind
-    deadline = time.monotonic() + 10
-    while _ray_processes() and time.monotonic() < deadline:
+    # the sweep's Ray is gone: no raylet or GCS server left behind (they exit
+    # after ray.shutdown; a process that never does is caught by the per-test
+    # timeout of pyproject.toml, with a stack dump, rather than by a clock here)
+    while _ray_processes():
         time.sleep(0.2)
-    assert _ray_processes() == []
 
     import csv
 
