@@ -36,12 +36,13 @@ cancels the base's swing), but the radial excitation depends on
 :math:`\psi^2` and :math:`\dot\psi^2`, so a jib that swings out and back
 around its angle, rather than holding MI-ZV's 8 deg offset through the move,
 excites far less of it. The solution is a local minimum of a smooth problem
-(Levenberg-Marquardt from a zero start, about 1.5 s; the same result on the
-same machine, while the rounding of another CPU's BLAS kernels moves it
-slightly along a flat valley of the cost); it
-cancels what the kinematics allow within the slew's limits, not the swing
-exactly. Measured on the default tower crane (realistic drives, seeds 0..2,
-nominal and ±10/20 % frequency error, ``python -m agents.compare``): mean
+(Levenberg-Marquardt from a zero start, run to tolerances of 1e-12 because
+the cost has a flat valley along which an earlier stop lands wherever
+rounding steers it; 1.4-1.8 s on one core, in real arithmetic and with
+single-threaded BLAS, whatever else the machine runs); it cancels what the
+kinematics allow within the slew's limits, not the swing exactly. Measured
+on the default tower crane (realistic drives, seeds 0..2, nominal and ±10/20 %
+frequency error, ``python -m agents.compare``): mean
 residual swing 0.186 deg (MI-ZV 0.681 deg, MI-ZVD 0.200 deg with the base
 shaped), move time 8.54 s (MI-ZVD 7.50 s).
 """
@@ -56,6 +57,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.linalg import null_space
 from scipy.optimize import least_squares
+from threadpoolctl import threadpool_limits
 
 from baselines._validation import check_positive
 from baselines.shapers import Shaper
@@ -253,10 +255,23 @@ def slew_compensation(
 
     w = frequency * np.linspace(1.0 - band, 1.0 + band, n_frequencies)
     e = np.exp(1j * np.outer(w, t)) * (w / g)[:, None]  # swing per unit of S_ddot dt
-    e_start, e_stop = e * ~stop, e * stop
-    fd = np.diff(np.eye(t.size), axis=0, prepend=0.0)  # backward difference of S_dot, times dt
-    a_start, a_stop = e_start @ fd, e_stop @ fd
+    # Each part's operator on S_dot: the backward difference (times dt), then
+    # the part's e; column j of e @ D is e[:, j] - e[:, j + 1] (the last e[:, -1]).
+    a_start, a_stop = e * ~stop, e * stop
+    for op in (a_start, a_stop):
+        op[:, :-1] -= op[:, 1:].copy()
+    # One real operator for both parts of the move, real and imaginary rows
+    # apart (start re, start im, stop re, stop im): real products only, no
+    # complex-by-real ones.
+    nf = w.size
+    ops = np.vstack((a_start.real, a_start.imag, a_stop.real, a_stop.imag))
     rate_cap, acc_cap = limit_fraction * smax, limit_fraction * amax
+
+    def by_part(fx: NDArray[np.float64], fy: NDArray[np.float64]) -> list[NDArray[np.float64]]:
+        """Rows of ``ops @ S_x``, ``ops @ S_y``: start (x re, x im, y re, y im), then stop."""
+        start = [fx[:nf], fx[nf : 2 * nf], fy[:nf], fy[nf : 2 * nf]]
+        stop = [fx[2 * nf : 3 * nf], fx[3 * nf :], fy[2 * nf : 3 * nf], fy[3 * nf :]]
+        return start + stop
 
     def kinematics(z: NDArray[np.float64]) -> tuple[NDArray[np.float64], ...]:
         rate = cn @ z
@@ -267,10 +282,7 @@ def slew_compensation(
 
     def residuals(z: NDArray[np.float64]) -> NDArray[np.float64]:
         rate, _, sx, sy = kinematics(z)
-        parts = []
-        for op in (a_start, a_stop):
-            fx, fy = op @ sx, op @ sy
-            parts += [fx.real, fx.imag, fy.real, fy.imag]
+        parts = by_part(ops @ sx, ops @ sy)
         parts.append(regularization * (basis @ z))
         parts.append(30.0 * np.maximum(np.abs(rate) - rate_cap, 0.0))
         acc = np.diff(rate) / dt
@@ -282,10 +294,7 @@ def slew_compensation(
         s, c = np.sin(psi)[:, None], np.cos(psi)[:, None]
         dsx = -r * (c * rate[:, None] * pn + s * cn)
         dsy = r * (-s * rate[:, None] * pn + c * cn)
-        rows = []
-        for op in (a_start, a_stop):
-            jx, jy = op @ dsx, op @ dsy
-            rows += [jx.real, jx.imag, jy.real, jy.imag]
+        rows = by_part(ops @ dsx, ops @ dsy)
         rows.append(regularization * basis)
         over = (np.abs(rate) > rate_cap)[:, None]
         rows.append(30.0 * over * np.sign(rate)[:, None] * cn)
@@ -294,7 +303,24 @@ def slew_compensation(
         rows.append(3.0 * (np.abs(acc) > acc_cap)[:, None] * np.sign(acc)[:, None] * dacc)
         return np.vstack(rows)
 
-    sol = least_squares(residuals, np.zeros(basis.shape[1]), jac=jacobian, method="lm")
+    # Small dense products, hundreds of them: BLAS threads cost more than they
+    # give, and on a busy machine they spin against the other processes.
+    with threadpool_limits(limits=1, user_api="blas"):
+        # Tolerances far below scipy's defaults (1e-8): the cost has a flat
+        # valley, along which the default stop lands where rounding steers it
+        # (two orders of the same arithmetic gave designs 50 % apart); run to
+        # 1e-12 the rate-limited design is the same to 1e-11 either way. With
+        # an ideal slew drive the rate limit is reached, its penalty is not
+        # smooth, and the two agree to about 3 %.
+        sol = least_squares(
+            residuals,
+            np.zeros(basis.shape[1]),
+            jac=jacobian,
+            method="lm",
+            ftol=1e-12,
+            xtol=1e-12,
+            gtol=1e-12,
+        )
     amps = basis @ sol.x
     rate, _, sx, sy = kinematics(sol.x)
 
