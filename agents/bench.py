@@ -40,6 +40,9 @@ import time
 from collections.abc import Mapping, Sequence
 from typing import Any
 
+from crane_envs.extras import entry_point
+from crane_envs.machine import machine_caption
+
 __all__ = ["BENCH_OVERRIDES", "bench_config", "config_minibatches", "main", "ppo_timing"]
 
 BENCH_OVERRIDES: dict[str, Any] = {"randomize": {}, "residual": None}
@@ -108,10 +111,10 @@ def ppo_timing(
     from stable_baselines3.common.monitor import Monitor
     from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
 
-    from agents.train import RUN_KEYS, _env_kwargs, _require_train_extra, make_env
+    from agents.train import RUN_KEYS, _env_kwargs, make_env, require_train_extra
     from agents.vec_env import make_native_vec_env
 
-    _, torch = _require_train_extra()
+    _, torch = require_train_extra()
     torch.set_num_threads(1)
     config = bench_config(env_id, n_envs, overrides, minibatches)
     env_kwargs = dict(config.get("env_kwargs") or {})
@@ -147,6 +150,7 @@ def ppo_timing(
     return steps / elapsed, updates[0] / steps
 
 
+@entry_point("python -m agents.bench")
 def main(argv: Sequence[str] | None = None) -> int:
     """Command-line entry point; prints the markdown table."""
     from agents.train import parse_pairs
@@ -221,7 +225,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                 f"| {statistics.median(native):,.0f} | {statistics.median(ratios):.2f}x "
                 f"| {statistics.median(updates) * 1e6:.0f} | {statistics.median(bounds):.2f}x |"
             )
-    lines += ["", f"Run time {time.perf_counter() - started:.0f} s."]
+    lines += ["", f"Run time {time.perf_counter() - started:.0f} s.", "", machine_caption()]
     print("\n".join(lines))
     return 0
 

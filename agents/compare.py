@@ -25,6 +25,8 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from crane_envs.extras import MissingExtraError, entry_point
+
 __all__ = ["MODELS", "main", "policy_specs", "shipped_agents", "sweep_table"]
 
 MODELS = Path(__file__).parent / "models"
@@ -96,10 +98,10 @@ def policy_specs(agent_dirs: Sequence[str | Path] | None = None) -> list[Any]:
     ValueError
         For a folder that is not a run folder or an agent of another env.
     """
-    from agents.train import _require_train_extra
+    from agents.train import require_train_extra
     from baselines.evaluate import PolicySpec
 
-    _require_train_extra()  # an ImportError naming the train extra, before any spec
+    require_train_extra()  # an ImportError naming the train extra, before any spec
     runs = shipped_agents() if agent_dirs is None else [Path(d) for d in agent_dirs]
     specs: list[PolicySpec] = []
     for run in runs:
@@ -212,6 +214,7 @@ def sweep_table(
     return note + "\n\n" + "\n".join(lines) + "\n"
 
 
+@entry_point("python -m agents.compare")
 def main(argv: Sequence[str] | None = None) -> int:
     """``python -m agents.compare RUN [RUN ...]``: the sweep table of agents beside baselines."""
     import argparse
@@ -228,6 +231,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     try:
         print(sweep_table(args.runs, args.baselines, args.seeds), end="")
+    except (MissingExtraError, ModuleNotFoundError):
+        raise  # entry_point prints a missing extra
     except (ValueError, ImportError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2

@@ -25,6 +25,8 @@ from typing import Any
 
 import numpy as np
 
+from crane_envs.extras import entry_point
+
 __all__ = ["SHAPER_DESIGN_ID", "analysis_markdown", "analysis_rows", "design_shaper", "main"]
 
 SHAPER_DESIGN_ID = "crane_envs/ShaperDesign-v0"
@@ -144,6 +146,7 @@ def analysis_markdown(
     return "\n".join(lines) + "\n"
 
 
+@entry_point("python -m agents.shaper_design")
 def main(argv: Sequence[str] | None = None) -> int:
     """Command-line entry point: print the analysis table of a ShaperDesign agent."""
     parser = argparse.ArgumentParser(

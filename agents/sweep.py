@@ -93,6 +93,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from crane_envs.extras import MissingExtraError, entry_point
+
 __all__ = [
     "EXPORT_FILES",
     "SAMPLERS",
@@ -991,9 +993,9 @@ def sweep(
     from baselines.distributed import ray_session, require_ray
 
     require_ray("agents.sweep")
-    from agents.train import _require_train_extra
+    from agents.train import require_train_extra
 
-    _require_train_extra()
+    require_train_extra()
     from ray import tune
     from ray.tune.search.basic_variant import BasicVariantGenerator
 
@@ -1073,6 +1075,7 @@ def sweep(
     )
 
 
+@entry_point("python -m agents.sweep")
 def main(argv: Sequence[str] | None = None) -> int:
     """Command-line entry point; exit status 0 when every trial finished, 1 if not, 2 on errors."""
     parser = argparse.ArgumentParser(
@@ -1113,6 +1116,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             storage=args.storage,
             verbose=0 if args.quiet else 1,
         )
+    except (MissingExtraError, ModuleNotFoundError):
+        raise  # entry_point prints a missing extra
     except (ValueError, ImportError, ConnectionError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2

@@ -33,24 +33,32 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from crane_envs.extras import entry_point
+
 HYPERPARAMS = Path(__file__).parent / "hyperparams"
 RUN_KEYS = ("n_timesteps", "n_envs", "env_kwargs", "randomize", "normalize", "residual", "vec_env")
 """Config keys that belong to the run, not to the SB3 algorithm."""
 
 
-def _require_train_extra() -> tuple[Any, Any]:
-    try:
-        import stable_baselines3 as sb3
-        import torch
-    except ImportError as exc:  # pragma: no cover - exercised without the extra only
-        raise ImportError(
-            'training needs the train extra: pip install "crane-shaping[train]"'
-        ) from exc
+def require_train_extra(what: str = "training") -> tuple[Any, Any]:
+    """Return the ``stable_baselines3`` and ``torch`` modules, or raise naming the train extra.
+
+    Raises
+    ------
+    crane_envs.extras.MissingExtraError
+        If a module of the ``train`` extra is not installed.
+    """
+    from crane_envs.extras import require
+
+    require("train", what)
+    import stable_baselines3 as sb3
+    import torch
+
     return sb3, torch
 
 
 def _algorithms() -> dict[str, Any]:
-    sb3, _ = _require_train_extra()
+    sb3, _ = require_train_extra()
     return {"ppo": sb3.PPO, "sac": sb3.SAC, "td3": sb3.TD3}
 
 
@@ -171,7 +179,7 @@ def residual_swing_callback(
     the model's :class:`Agent` (:func:`policy_from_model`) for normalized
     observations or a residual agent.
     """
-    _require_train_extra()
+    require_train_extra()
     from stable_baselines3.common.callbacks import BaseCallback
 
     class ResidualSwingEval(BaseCallback):
@@ -443,7 +451,7 @@ def train(
     algorithms = _algorithms()
     if algo not in algorithms:
         raise ValueError(f"unknown algo {algo!r}; known: {sorted(algorithms)}")
-    _, torch = _require_train_extra()
+    _, torch = require_train_extra()
     from stable_baselines3.common.callbacks import CallbackList, CheckpointCallback
     from stable_baselines3.common.env_util import make_vec_env
     from stable_baselines3.common.monitor import Monitor
@@ -552,6 +560,7 @@ def train(
     return TrainResult(run_dir, model_path, resolved, int(model.num_timesteps), evaluation, seconds)
 
 
+@entry_point("python -m agents.train")
 def main(argv: Sequence[str] | None = None) -> int:
     """Command-line entry point."""
     parser = argparse.ArgumentParser(

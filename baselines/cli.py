@@ -422,10 +422,7 @@ def _run_compare(args: argparse.Namespace, parser: argparse.ArgumentParser) -> i
     if args.backend == "ray":
         from baselines.distributed import ray_session, require_ray
 
-        try:
-            require_ray("--backend ray")
-        except ImportError as exc:
-            parser.error(str(exc))
+        require_ray("--backend ray")  # a MissingExtraError, printed by entry_point
         with ray_session(args.address):
             result = ev.evaluate(specs, scenarios, progress=not args.no_progress, backend="ray")
     else:
@@ -453,6 +450,9 @@ def _run_compare(args: argparse.Namespace, parser: argparse.ArgumentParser) -> i
     print(f"wrote {len(written)} files into {out}/: {', '.join(p.name for p in written)}")
     elapsed = time.perf_counter() - t0
     print(f"total run time: {elapsed:.1f} s ({len(result)} episodes)")
+    from crane_envs.machine import machine_caption
+
+    print(machine_caption())
     return 0
 
 
@@ -462,11 +462,16 @@ def compare_main(argv: Sequence[str] | None = None, prog: str = "crane-shaping c
     Returns
     -------
     int
-        Exit status 0; bad options raise ``SystemExit(2)`` after a message on stderr.
+        Exit status 0, or 2 for a missing extra; bad options raise
+        ``SystemExit(2)`` after a message on stderr.
     """
-    parser = _compare_parser(prog)
-    args = parser.parse_args(argv)
-    return _run_compare(args, parser)
+    from crane_envs.extras import entry_point
+
+    def run(argv: Sequence[str] | None) -> int:
+        parser = _compare_parser(prog)
+        return _run_compare(parser.parse_args(argv), parser)
+
+    return int(entry_point(prog)(run)(argv))
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -475,8 +480,16 @@ def main(argv: Sequence[str] | None = None) -> int:
     Returns
     -------
     int
-        Exit status 0; bad options raise ``SystemExit(2)`` after a message on stderr.
+        Exit status 0, or 2 for a missing extra (one line on stderr, see
+        :func:`crane_envs.extras.entry_point`); bad options raise
+        ``SystemExit(2)`` after a message on stderr.
     """
+    from crane_envs.extras import entry_point  # here: importing cli loads no crane_envs
+
+    return int(entry_point("crane-shaping")(_main)(argv))
+
+
+def _main(argv: Sequence[str] | None) -> int:
     parser = argparse.ArgumentParser(
         prog="crane-shaping",
         description="Input shaping for cranes: the comparison of the baseline policies.",

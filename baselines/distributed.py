@@ -25,22 +25,20 @@ if TYPE_CHECKING:  # pragma: no cover
 
 __all__ = ["package_root", "ray_rows", "ray_session", "require_ray"]
 
-RAY_EXTRA = 'pip install "crane-shaping[ray]"'
-"""The install command named by the errors when Ray is missing."""
-
 
 def require_ray(what: str = "the ray backend") -> Any:
-    """Import and return the ``ray`` module, or raise ``ImportError`` naming the extra.
+    """Import and return the ``ray`` module, or raise ``MissingExtraError`` naming the extra.
 
     Parameters
     ----------
     what : str
         What needs Ray, for the message.
     """
-    try:
-        import ray
-    except ImportError as exc:
-        raise ImportError(f"{what} needs the ray extra: {RAY_EXTRA}") from exc
+    from crane_envs.extras import require
+
+    require("ray", what)
+    import ray
+
     return ray
 
 

@@ -62,6 +62,7 @@ from baselines import multi_input as mi
 from baselines import policies as P
 from baselines.commands import shape_samples, step_command
 from baselines.shapers import Shaper, residual_vibration, zv, zvd
+from crane_envs.extras import entry_point
 
 __all__ = [
     "BEAM_ID",
@@ -1249,6 +1250,7 @@ def reproduce(
     return Reproduction(claims, traces, files, timings)
 
 
+@entry_point("crane-shaping-reproduce")
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of ``crane-shaping-reproduce``.
 

@@ -52,6 +52,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
+from crane_envs.machine import machine_caption
 from crane_envs.physics.jit import available as numba_available
 from crane_envs.physics.jit import numpy_only
 from crane_envs.physics.planar import maths_element_by_element
@@ -394,6 +395,8 @@ def _run(args: argparse.Namespace) -> int:
         "",
         f"Process peak resident memory {rss:.0f} MiB; run time "
         f"{time.perf_counter() - started:.0f} s.",
+        "",
+        machine_caption(),
     ]
     print("\n".join(lines))
     sys.stdout.flush()

@@ -14,6 +14,8 @@ from typing import Any
 
 import gymnasium as gym
 
+from crane_envs.extras import entry_point
+
 __all__ = ["main", "run_unshaped_move"]
 
 
@@ -43,6 +45,7 @@ def run_unshaped_move(seed: int = 0, distance: float = 1.5, **env_kwargs: Any) -
         env.close()
 
 
+@entry_point("crane-shaping-demo")
 def main(argv: Sequence[str] | None = None) -> int:
     """Command-line entry point."""
     parser = argparse.ArgumentParser(

@@ -29,6 +29,7 @@ import gymnasium as gym
 import numpy as np
 
 import crane_envs  # noqa: F401  (registers the ids)
+from crane_envs.machine import machine_caption
 from crane_envs.wrappers import DomainRandomization
 
 __all__ = ["ENVS", "SoakResult", "main", "rss_bytes", "soak"]
@@ -318,6 +319,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     failed = [r.env for r in results if not r.passed(limit)]
     elapsed = time.perf_counter() - t0
     print(f"\n{len(results)} envs, {elapsed:.0f} s; growth limit {args.limit_mib} MiB")
+    print(machine_caption())
     if failed:
         print(f"FAILED: {', '.join(failed)}")
         return 1
