@@ -194,11 +194,11 @@ class ResidualCommand:
         """Return the env action: base plus the deadbanded, scaled correction, clipped.
 
         The correction acts only in the window (:attr:`in_window`); otherwise
-        the action is ignored.
+        the action is ignored (it may be None).
         """
-        a = np.clip(np.asarray(action, dtype=np.float64).reshape(self.n_actions), -1.0, 1.0)
         if not self.in_window:
             return np.clip(base, -1.0, 1.0).astype(np.float32)
+        a = np.clip(np.asarray(action, dtype=np.float64).reshape(self.n_actions), -1.0, 1.0)
         correction = self.scale * a
         correction[np.abs(correction) < self.deadband] = 0.0
         return np.clip(base + correction, -1.0, 1.0).astype(np.float32)

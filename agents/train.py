@@ -372,6 +372,8 @@ class Agent:
         if start:
             self.command.reset()
         base = self.command.base_action(obs, bool(start))
+        if not self.command.in_window:  # the correction would be ignored: skip the network
+            return self.command.combine(base, None), None
         aug = self.command.observation(obs, base)
         if self._stats is not None:
             aug = self._stats.normalize_obs(aug)

@@ -129,7 +129,7 @@ class ShapedCommandPolicy:
         self.actuated: tuple[str, ...] = tuple(u.actuated)
         self.control_dt = float(u.control_dt)
         speeds = u.max_speeds
-        self._speeds = np.array([speeds[a] for a in self.actuated], dtype=float)
+        self._speed_list = [float(speeds[a]) for a in self.actuated]
         names = list(u.observation_names)
         self._ref_index = [names.index(f"{n}.reference") for n in self.input_names]
         self._time_index = names.index("time")
@@ -151,7 +151,7 @@ class ShapedCommandPolicy:
                 out.append(_Route(self.input_names.index(source), taps))
             self._routes.append(out)
         self._depth = depth
-        self._history: dict[int, tuple[int, NDArray[np.float64]]] = {}
+        self._history: dict[int, tuple[int, list[list[float]]]] = {}
         sources = sorted({r.source for routes_ in self._routes for r in routes_})
         self._sources = sources
         # replicas of the source drives, copied for each episode ("motion")
@@ -169,7 +169,7 @@ class ShapedCommandPolicy:
         self._history.clear()
         self._replicas.clear()
 
-    def _samples(self, env_index: int, refs: NDArray[np.float64], restart: bool) -> None:
+    def _samples(self, env_index: int, refs: list[float], restart: bool) -> None:
         """Turn raw references into the shaped signal (drive motion) in place."""
         if not self._prototypes:
             return
@@ -177,43 +177,52 @@ class ShapedCommandPolicy:
             self._replicas[env_index] = {i: copy.copy(d) for i, d in self._prototypes.items()}
         for i, drive in self._replicas[env_index].items():
             x0 = drive.position
-            drive.set_command(float(refs[i]))
+            drive.set_command(refs[i])
             drive.profile(self._n_substeps, self._physics_dt)
             refs[i] = (drive.position - x0) / self.control_dt
 
-    def _command(self, env_index: int, obs: NDArray[Any], restart: bool) -> NDArray[np.float64]:
-        k = round(float(obs[self._time_index]) / self.control_dt)
-        refs = np.asarray(obs[self._ref_index], dtype=float)
+    def _command(self, env_index: int, obs: NDArray[Any], restart: bool) -> list[float]:
+        """Return the normalized command of every driven input for one env's observation.
+
+        The reference history is a ring of ``depth`` rows (one list of floats
+        per step, plain Python arithmetic: a step costs a few microseconds);
+        row ``k % depth`` holds step ``k``, so a tap of delay ``m`` reads row
+        ``(k - m) % depth`` (zeros before the episode's first step).
+        """
+        values = obs.tolist()
+        k = round(values[self._time_index] / self.control_dt)
+        refs = [float(values[i]) for i in self._ref_index]
         entry = self._history.get(env_index)
         start = restart or k == 0
+        depth = self._depth
         if start or entry is None:
             if k != 0:
                 raise ValueError(
                     f"policy {self.name!r} must see its episodes from their start "
                     f"(got an observation at time {k * self.control_dt:g} s first)"
                 )
-            buf = np.zeros((self._depth, len(self.input_names)))
+            ring = [[0.0] * len(self.input_names) for _ in range(depth)]
             start = True
         else:
-            last, buf = entry
+            last, ring = entry
             if k != last + 1:
                 raise ValueError(
                     f"policy {self.name!r} got step {k} after step {last}; call predict once "
                     "per step, in order, or pass episode_start"
                 )
         self._samples(env_index, refs, start)
-        buf = np.roll(buf, 1, axis=0)
-        buf[0] = refs
-        self._history[env_index] = (k, buf)
-        cmd = np.empty(len(self.actuated))
-        for j, routes in enumerate(self._routes):
+        ring[k % depth] = refs
+        self._history[env_index] = (k, ring)
+        cmd = []
+        for routes, speed in zip(self._routes, self._speed_list, strict=True):
             total = 0.0
             for route in routes:
-                col = buf[:, route.source]
+                src = route.source
                 for delay, weight in route.taps:
-                    total += weight * col[delay]
-            cmd[j] = total
-        return np.clip(cmd / self._speeds, -1.0, 1.0)
+                    total += weight * ring[(k - delay) % depth][src]
+            c = total / speed
+            cmd.append(1.0 if c > 1.0 else (-1.0 if c < -1.0 else c))
+        return cmd
 
     def predict(
         self,
@@ -247,12 +256,12 @@ class ShapedCommandPolicy:
                 if episode_start is not None
                 else False
             )
-            return self._command(0, obs, start).astype(np.float32), None
+            return np.array(self._command(0, obs, start), dtype=np.float32), None
         starts = (
             np.zeros(obs.shape[0], bool) if episode_start is None else np.asarray(episode_start)
         )
-        actions = np.stack([self._command(i, obs[i], bool(starts[i])) for i in range(obs.shape[0])])
-        return actions.astype(np.float32), None
+        actions = [self._command(i, obs[i], bool(starts[i])) for i in range(obs.shape[0])]
+        return np.array(actions, dtype=np.float32).reshape(obs.shape[0], -1), None
 
     def __repr__(self) -> str:
         """Name and the inputs it drives."""
