@@ -26,11 +26,11 @@ register(
 )
 register(
     id="crane_envs/TwoMassSpringDamper-v0",
-    entry_point="crane_envs.envs.benchmark:TwoMassSpringDamperEnv",
+    entry_point="crane_envs.envs.two_mass:TwoMassSpringDamperEnv",
 )
 register(
     id="crane_envs/BeamSpringMass-v0",
-    entry_point="crane_envs.envs.benchmark:BeamSpringMassEnv",
+    entry_point="crane_envs.envs.beam:BeamSpringMassEnv",
 )
 register(
     id="crane_envs/ShaperDesign-v0",

@@ -3,7 +3,7 @@
 The heavy parts of the suite are optional (``pip install
 "crane-shaping[EXTRA]"``): ``render`` (pygame), ``plot`` (matplotlib),
 ``train`` (stable-baselines3, torch, pyyaml, tensorboard, tqdm, rich), ``ray``
-(Ray Tune) and ``fast`` (numba). Code that needs one calls :func:`require`,
+(Ray Tune). Code that needs one calls :func:`require`,
 which raises :class:`MissingExtraError` (an ``ImportError``) naming the extra
 and its install command. Every command-line entry point is wrapped with
 :func:`entry_point`, so that a missing extra ends it the same way
@@ -28,7 +28,6 @@ EXTRAS: Mapping[str, tuple[str, ...]] = MappingProxyType(
         "plot": ("matplotlib",),
         "train": ("stable_baselines3", "torch", "yaml", "tensorboard", "tqdm", "rich"),
         "ray": ("ray",),
-        "fast": ("numba",),
     }
 )
 """The importable modules each extra provides (``pyproject.toml``'s optional dependencies)."""

@@ -39,6 +39,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from crane_envs.physics.jit import jit
+
 __all__ = [
     "EpisodeRecorder",
     "episode_metrics",
@@ -58,9 +60,14 @@ def swing_cosine(cos_theta: Any, theta_dot: Any, length: Any, g: float) -> Any:
     return cos_theta - length * theta_dot * theta_dot / (2.0 * g)
 
 
+@jit
 def swing_amplitude_scalar(theta: float, theta_dot: float, length: float, g: float) -> float:
-    """Return the energy-equivalent swing amplitude (rad) of one state (:func:`swing_amplitude`)."""
-    c = swing_cosine(math.cos(theta), theta_dot, length, g)
+    """Return the energy-equivalent swing amplitude (rad) of one state (:func:`swing_amplitude`).
+
+    Compiled (:mod:`crane_envs.physics.jit`): the crane models' kernels call
+    it for every crane, and Python callers get the same value.
+    """
+    c = math.cos(theta) - length * theta_dot * theta_dot / (2.0 * g)  # swing_cosine
     if c <= -1.0:
         return math.pi
     return math.acos(c) if c < 1.0 else 0.0

@@ -9,12 +9,13 @@ its exact meaning and the modal model of the current plant stays available.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping
 from typing import Any
 
 import gymnasium as gym
 import numpy as np
+
+from crane_envs.checks import interval
 
 __all__ = ["RANDOMIZABLE", "DomainRandomization"]
 
@@ -66,12 +67,7 @@ class DomainRandomization(gym.Env):
             raise ValueError("ranges may hold frequency_error or cable_length, not both")
         checked: dict[str, tuple[float, float]] = {}
         for name, bounds in ranges.items():
-            try:
-                lo, hi = (float(v) for v in bounds)
-            except (TypeError, ValueError):
-                raise ValueError(f"ranges[{name!r}] must be (low, high), got {bounds!r}") from None
-            if not (math.isfinite(lo) and math.isfinite(hi) and lo <= hi):
-                raise ValueError(f"ranges[{name!r}] must be (low, high) with low <= high")
+            lo, hi = interval(f"ranges[{name!r}]", bounds)
             if name == "frequency_error" and lo <= -1.0:
                 raise ValueError("ranges['frequency_error'] must stay above -1")
             checked[name] = (lo, hi)

@@ -1,9 +1,14 @@
-"""Shared base of the crane environments: the template step and the raw reference.
+"""Shared base of the crane environments: shared arguments, template step, raw reference.
 
-``step`` = check and clip the action -> velocity commands (policy-driven
-inputs from the action, the others from the raw operator reference) ->
-physics substeps -> observation -> named reward terms -> termination and
-truncation -> info. Each crane family says only what differs.
+Every env family takes its own keyword arguments and, stated once here, the
+shared ones (:class:`EnvArgs`; :class:`DrivenEnvArgs` for an env of drives),
+which :class:`CraneEnv` checks over the family's defaults (``DEFAULTS``,
+whose keys are the shared keywords the family accepts: any other raises
+``TypeError``). ``step`` = check and clip the action -> velocity commands
+(policy-driven inputs from the action, the others from the raw operator
+reference) -> physics substeps -> observation -> named reward terms ->
+termination and truncation -> info. Each crane family says only what
+differs.
 """
 
 from __future__ import annotations
@@ -11,27 +16,72 @@ from __future__ import annotations
 import math
 import numbers
 from collections.abc import Iterable, Mapping, Sequence
-from typing import Any, ClassVar, Protocol
+from typing import TYPE_CHECKING, Any, ClassVar, Protocol, TypedDict
 
 import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from crane_envs.metrics import EpisodeRecorder
-from crane_envs.modal import ModalModel
-from crane_envs.physics.checks import (
+from crane_envs.checks import (
     MAX_CONTROL_DT,
     MAX_SUBSTEPS,
     MAX_WEIGHT,
     PHYSICS_DT_RANGE,
     real,
 )
-from crane_envs.physics.drives import Drive, DriveSpec
+from crane_envs.metrics import EpisodeRecorder
+from crane_envs.modal import ModalModel
+from crane_envs.physics.drives import Drive, DriveSpec, drive_spec
 
-__all__ = ["CraneEnv", "PulseReference", "RawReference"]
+if TYPE_CHECKING:
+    from typing_extensions import Unpack
+
+__all__ = [
+    "DRIVE_DEFAULTS",
+    "CraneEnv",
+    "DrivenEnvArgs",
+    "EnvArgs",
+    "PulseReference",
+    "RawReference",
+    "within",
+]
 
 _FLOAT32_MAX = float(np.finfo(np.float32).max)
 """Largest finite float32; a larger observation value would be cast to inf."""
+
+
+class EnvArgs(TypedDict, total=False):
+    """The keyword arguments every crane env takes, checked by :class:`CraneEnv`.
+
+    Each env's card documents them (Arguments) with that env's defaults, its
+    class's :attr:`CraneEnv.DEFAULTS`.
+    """
+
+    physics_dt: float
+    """Physics substep (s), in :data:`~crane_envs.checks.PHYSICS_DT_RANGE`."""
+    control_dt: float
+    """Control step (s): the action is held over it; a whole multiple of ``physics_dt``."""
+    episode_duration: float
+    """Time limit of an episode (s), > 0."""
+    settle_tolerance: float
+    """Swing amplitude under which the payload counts as settled (rad; m for a spring model)."""
+    reward_weights: Mapping[str, float] | None
+    """Weights of the named reward terms, each in [0, 1e6]; None for the defaults."""
+    render_mode: str | None
+    """One of the env's ``metadata["render_modes"]``, or None."""
+
+
+class DrivenEnvArgs(EnvArgs, total=False):
+    """:class:`EnvArgs` and the arguments every drive of an env takes (:meth:`CraneEnv._drive`)."""
+
+    drive_time_constant: float
+    """First-order lag of the drives (s), >= 0, finite."""
+    ideal_drive: bool
+    """Whether the drives' velocities follow their commands at once."""
+
+
+DRIVE_DEFAULTS: DrivenEnvArgs = {"drive_time_constant": 0.0, "ideal_drive": False}
+"""Defaults of the drive arguments of :class:`DrivenEnvArgs` (every env with drives)."""
 
 
 class RawReference(Protocol):
@@ -110,6 +160,18 @@ def real_array(value: Any, shape: tuple[int, ...], expected: str) -> np.ndarray:
     raise ValueError(f"{expected}, got dtype {arr.dtype}: {value!r}")
 
 
+def within(limits: tuple[float, float], *values: float) -> bool:
+    """Whether every one of ``values`` lies within ``limits = (low, high)`` (NaN does not).
+
+    The position limits of the families' endings (rail, workspace, track; m).
+    """
+    lo, hi = limits
+    for v in values:
+        if not lo <= v <= hi:
+            return False
+    return True
+
+
 def reward_terms(
     amplitude: Any, error: Any, effort: Any, neg_weights: tuple[Any, Any, Any], scale: Any, dt: Any
 ) -> tuple[Any, Any, Any]:
@@ -128,18 +190,38 @@ def reward_terms(
 
 
 class CraneEnv(gym.Env):
-    """Base class: template ``step``, action checks, raw reference and metrics.
+    """Base class: shared arguments, template ``step``, action checks, raw reference and metrics.
 
-    Subclasses pass their inputs to ``__init__`` and implement the hooks
-    ``_build``, ``_simulate``, ``_observation_values``, ``_swing``,
-    ``_termination_reason``, ``_position_error``, ``_scene`` and
-    ``modal_model``; optionally ``_drives`` (default ``model._drive_list``),
+    A family's ``__init__`` takes its own arguments and, as ``**settings``,
+    the shared ones (:class:`EnvArgs`; :class:`DrivenEnvArgs` for an env of
+    drives), which ``CraneEnv.__init__`` checks over the family's
+    :attr:`DEFAULTS`; it then builds its model's configuration (drives from
+    :meth:`_drive`) and calls :meth:`_set_inputs`. It implements the hooks
+    ``_build``, ``_state_values``, ``_swing``, ``_termination_reason``,
+    ``_position_error``, ``_scene`` and ``modal_model``; optionally
+    ``_after_physics``, ``_drives`` (default ``model._drive_list``),
     ``_drives_still``, ``_drive_effort``, ``_step_info`` and
-    ``_mode_swings``.
+    ``_mode_swings``. ``self.model`` is the family's model (None before the
+    first reset): ``set_commands``, ``step`` and, for the trace drawn with a
+    render mode, ``payload_position``.
     """
 
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 50}  # noqa: RUF012
 
+    DEFAULTS: ClassVar[DrivenEnvArgs] = {
+        "physics_dt": 0.002,
+        "control_dt": 0.02,
+        "episode_duration": 20.0,
+        "settle_tolerance": math.radians(0.5),
+        "reward_weights": None,
+        "render_mode": None,
+        **DRIVE_DEFAULTS,
+    }
+    """The shared arguments a family takes, with its defaults (here the planar crane's).
+
+    Its keys are the keywords ``**settings`` accepts: :class:`DrivenEnvArgs`'
+    for an env of drives, :class:`EnvArgs`' for one without.
+    """
     DEFAULT_REWARD_WEIGHTS: ClassVar[dict[str, float]] = {
         "swing": 1.0,
         "position": 1.0,
@@ -154,38 +236,153 @@ class CraneEnv(gym.Env):
     sets its own (the benchmark models: 1000, millimetres).
     """
 
-    def __init__(
-        self,
-        *,
-        input_names: Sequence[str],
-        actuated: Sequence[str],
-        drive_specs: Mapping[str, DriveSpec],
-        physics_dt: float,
-        control_dt: float,
-        episode_duration: float,
-        reward_weights: Mapping[str, float] | None,
-        settle_tolerance: float,
-        render_mode: str | None,
-    ) -> None:
+    def __init__(self, **settings: Unpack[DrivenEnvArgs]) -> None:
+        """Check and keep the shared arguments: ``settings`` over the family's :attr:`DEFAULTS`.
+
+        Raises
+        ------
+        TypeError
+            Naming a keyword that is not one of :attr:`DEFAULTS` (an unknown
+            argument of the env: its own are taken before).
+        ValueError
+            Naming the argument whose value is invalid.
+        """
+        unknown = [k for k in settings if k not in self.DEFAULTS]
+        if unknown:
+            raise TypeError(
+                f"{type(self).__name__}() got an unexpected keyword argument {unknown[0]!r}"
+            )
+        args = self.DEFAULTS | settings
         super().__init__()
-        physics_dt = real("physics_dt", physics_dt, *PHYSICS_DT_RANGE, unit="s")
-        control_dt = real("control_dt", control_dt, 0.0, MAX_CONTROL_DT, low_open=True, unit="s")
-        episode_duration = real("episode_duration", episode_duration, 0.0, low_open=True, unit="s")
-        settle_tolerance = real("settle_tolerance", settle_tolerance, 0.0, low_open=True)
-        n_sub = control_dt / physics_dt
+        self.physics_dt = real("physics_dt", args["physics_dt"], *PHYSICS_DT_RANGE, unit="s")
+        self.control_dt = real(
+            "control_dt", args["control_dt"], 0.0, MAX_CONTROL_DT, low_open=True, unit="s"
+        )
+        self.episode_duration = real(
+            "episode_duration", args["episode_duration"], 0.0, low_open=True, unit="s"
+        )
+        self.settle_tolerance = real(
+            "settle_tolerance", args["settle_tolerance"], 0.0, low_open=True
+        )
+        n_sub = self.control_dt / self.physics_dt
         if abs(n_sub - round(n_sub)) > 1e-9 or round(n_sub) < 1:
             raise ValueError(
-                f"control_dt ({control_dt!r} s) must be a whole multiple of physics_dt "
-                f"({physics_dt!r} s)"
+                f"control_dt ({self.control_dt!r} s) must be a whole multiple of physics_dt "
+                f"({self.physics_dt!r} s)"
             )
         if round(n_sub) > MAX_SUBSTEPS:
             raise ValueError(
-                f"control_dt ({control_dt!r} s) must be at most {MAX_SUBSTEPS} physics_dt "
-                f"({physics_dt!r} s) long"
+                f"control_dt ({self.control_dt!r} s) must be at most {MAX_SUBSTEPS} physics_dt "
+                f"({self.physics_dt!r} s) long"
             )
+        self.n_substeps = round(n_sub)
         modes = self.metadata["render_modes"]
+        render_mode = args["render_mode"]
         if render_mode is not None and not (isinstance(render_mode, str) and render_mode in modes):
             raise ValueError(f"render_mode must be one of {modes} or None, got {render_mode!r}")
+        self.render_mode = render_mode
+        weights = dict(self.DEFAULT_REWARD_WEIGHTS)
+        reward_weights = args["reward_weights"]
+        if reward_weights is not None:
+            if not isinstance(reward_weights, Mapping):
+                raise ValueError(
+                    f"reward_weights must be a mapping of term names to weights, "
+                    f"got {reward_weights!r}"
+                )
+            bad = [k for k in reward_weights if k not in weights]
+            if bad:
+                raise ValueError(
+                    f"reward_weights has unknown terms {bad!r}; known: {sorted(weights)}"
+                )
+            for k, v in reward_weights.items():
+                weights[k] = real(f"reward_weights[{k!r}]", v, 0.0, MAX_WEIGHT)
+        self.reward_weights = weights
+        self._weights = (weights["swing"], weights["position"], weights["effort"])
+        self._neg_weights = (-weights["swing"], -weights["position"], -weights["effort"])
+        self._renderer: Any = None
+        self._references: list[RawReference] = []
+        self._targets: list[float] = []
+        self._time = 0.0
+        self._steps = 0
+        self._ref_time = -1.0
+        self._ref_now: list[float] = []
+        self.mode_names: tuple[str, ...] = ()
+        """Modes whose swing is recorded per episode (set by the subclass)."""
+        self._recorder = EpisodeRecorder(self.settle_tolerance)
+        self._trace: list[tuple[float, float]] = []
+        self._drive_arguments = (
+            args.get("drive_time_constant", 0.0),
+            args.get("ideal_drive", False),
+        )
+
+    def _drive(
+        self,
+        prefix: str,
+        max_speed: Any,
+        max_acceleration: Any,
+        unit: str = "m",
+        *,
+        lag: bool = True,
+    ) -> DriveSpec:
+        """Return the drive that the env arguments ``{prefix}max_speed`` and ``...`` describe.
+
+        With the shared ``drive_time_constant`` and ``ideal_drive``
+        (:class:`DrivenEnvArgs`), checked under the env's argument names.
+
+        Parameters
+        ----------
+        prefix : str
+            The drive's argument prefix (``""``, ``"hoist_"``, ``"slew_"``, ...).
+        max_speed : float
+            Its top speed (m/s or rad/s), the argument ``{prefix}max_speed``.
+        max_acceleration : float
+            Its acceleration limit (m/s^2 or rad/s^2, or inf), ``{prefix}max_acceleration``.
+        unit : str
+            The drive's length unit, ``"m"`` or ``"rad"`` (for the messages).
+        lag : bool
+            Whether ``drive_time_constant`` applies (False: no lag).
+
+        Raises
+        ------
+        ValueError
+            Naming the env argument that is out of range (:func:`drive_spec`).
+        """
+        time_constant, ideal = self._drive_arguments
+        return drive_spec(
+            (f"{prefix}max_speed", max_speed),
+            (f"{prefix}max_acceleration", max_acceleration),
+            ("drive_time_constant", time_constant if lag else 0.0),
+            ("ideal_drive", ideal),
+            unit,
+        )
+
+    def _set_inputs(
+        self,
+        input_names: Sequence[str],
+        actuated: Sequence[str],
+        drive_specs: Mapping[str, DriveSpec],
+        state_names: Sequence[str],
+    ) -> None:
+        """Set the inputs, those the policy drives, their drives and the observation's entries.
+
+        Parameters
+        ----------
+        input_names : sequence of str
+            Every input, in the model's order.
+        actuated : sequence of str
+            The argument ``actuated``: distinct names among ``input_names``.
+        drive_specs : mapping of str to DriveSpec
+            The drive of each input.
+        state_names : sequence of str
+            Names of the entries of ``_state_values``; the observation goes on
+            with ``time``, ``reference_time_left`` and each actuated input's
+            ``previous_action``.
+
+        Raises
+        ------
+        ValueError
+            Naming ``actuated`` when it is not such a choice of inputs.
+        """
         self.input_names = tuple(input_names)
         if isinstance(actuated, str):
             actuated = (actuated,)
@@ -203,64 +400,55 @@ class CraneEnv(gym.Env):
         self.drive_specs: dict[str, DriveSpec] = {n: drive_specs[n] for n in self.input_names}
         """The drive of each input (speed and acceleration limits, lag, ideal)."""
         self._max_speed = [float(drive_specs[n].max_speed) for n in self.input_names]
-        weights = dict(self.DEFAULT_REWARD_WEIGHTS)
-        if reward_weights is not None:
-            if not isinstance(reward_weights, Mapping):
-                raise ValueError(
-                    f"reward_weights must be a mapping of term names to weights, "
-                    f"got {reward_weights!r}"
-                )
-            bad = [k for k in reward_weights if k not in weights]
-            if bad:
-                raise ValueError(
-                    f"reward_weights has unknown terms {bad!r}; known: {sorted(weights)}"
-                )
-            for k, v in reward_weights.items():
-                weights[k] = real(f"reward_weights[{k!r}]", v, 0.0, MAX_WEIGHT)
-        self.reward_weights = weights
-        self._weights = (weights["swing"], weights["position"], weights["effort"])
-        self._neg_weights = (-weights["swing"], -weights["position"], -weights["effort"])
-        self.physics_dt = float(physics_dt)
-        self.control_dt = float(control_dt)
-        self.n_substeps = round(n_sub)
-        self.episode_duration = float(episode_duration)
-        self.settle_tolerance = float(settle_tolerance)
-        self.render_mode = render_mode
         self.action_space = spaces.Box(-1.0, 1.0, shape=(len(act),), dtype=np.float32)
         self._action_shape = (len(act),)
-        self._renderer: Any = None
-        self._references: list[RawReference] = []
-        self._targets: list[float] = []
-        self._time = 0.0
-        self._steps = 0
-        self._ref_time = -1.0
-        self._ref_now: list[float] = []
         self._last_action = [0.0] * len(act)
-        self.mode_names: tuple[str, ...] = ()
-        """Modes whose swing is recorded per episode (set by the subclass)."""
-        self._recorder = EpisodeRecorder(self.settle_tolerance)
-        self._trace: list[tuple[float, float]] = []
+        self.observation_names: tuple[str, ...] = (
+            *state_names,
+            "time",
+            "reference_time_left",
+            *(f"{a}.previous_action" for a in act),
+        )
+        """Name of each observation entry (``input.error``, ``input.reference``, ``time``, ...)."""
+        self.observation_space = spaces.Box(
+            -np.inf, np.inf, shape=(len(self.observation_names),), dtype=np.float32
+        )
 
     # ---------------------------------------------------------------- hooks
     def _build(self, options: Mapping[str, Any]) -> None:  # pragma: no cover - abstract
         raise NotImplementedError
 
-    def _simulate(self, commands: list[float]) -> None:  # pragma: no cover - abstract
-        raise NotImplementedError
+    def _simulate(self, commands: list[float]) -> None:
+        """Hold ``commands`` over ``n_substeps`` substeps of the model; then ``_after_physics``."""
+        model = self.model  # type: ignore[attr-defined]
+        model.set_commands(commands)
+        model.step(self.n_substeps)
+        self._after_physics()
 
-    def _observation_values(self) -> list[float]:  # pragma: no cover - abstract
+    def _after_physics(self) -> None:
+        """Refresh what the other hooks read of the model after a physics step (default: none)."""
+
+    def _state_values(self) -> list[float]:  # pragma: no cover - abstract
+        """Return the family's observation entries (``state_names`` of :meth:`_set_inputs`)."""
         raise NotImplementedError
 
     def _observation(self) -> np.ndarray:
         """Return the observation as float32; raise if it holds a non-finite value.
 
-        A finite value too large for float32 would become inf in the cast, so
-        the values are checked against float32's range: their Euclidean norm
-        (``math.hypot``, NaN or inf if any value is, and never overflowing)
-        bounds every one of them; only when it reaches float32's largest value
-        are the cast values checked one by one.
+        The family's ``_state_values``, then the time, the time left in the
+        raw reference and the previous action (the names of
+        :meth:`_set_inputs`). A finite value too large for float32 would become
+        inf in the cast, so the values are checked against float32's range:
+        their Euclidean norm (``math.hypot``, NaN or inf if any value is, and
+        never overflowing) bounds every one of them; only when it reaches
+        float32's largest value are the cast values checked one by one.
         """
-        values = self._observation_values()
+        values = self._state_values()
+        t0 = self._time
+        values += (t0, max(self._reference_duration - t0, 0.0))
+        values += self._last_action
+        if self.render_mode is not None:
+            self._record_trace()
         obs = np.array(values, dtype=np.float32)
         if not math.hypot(*values) < _FLOAT32_MAX and not np.isfinite(obs).all():
             raise RuntimeError(  # pragma: no cover - guarded by the physics tests
@@ -277,11 +465,6 @@ class CraneEnv(gym.Env):
     def _position_error(self) -> float:  # pragma: no cover - abstract
         raise NotImplementedError
 
-    def _observation_box(self) -> spaces.Box:
-        """Return the observation space: one unbounded float32 entry per observation name."""
-        n_obs = len(self.observation_names)  # type: ignore[attr-defined]
-        return spaces.Box(-np.inf, np.inf, shape=(n_obs,), dtype=np.float32)
-
     def _drives(self) -> Sequence[Drive]:
         """Return the current model's drives in ``input_names`` order (``model._drive_list``)."""
         return self.model._drive_list  # type: ignore[attr-defined]
@@ -289,7 +472,7 @@ class CraneEnv(gym.Env):
     def _drives_still(self) -> bool:
         """Whether every drive's velocity is zero (``Drive.is_still``, inlined for speed)."""
         for d in self._drives():
-            if d.velocity != 0.0 or d._pending_jump != 0.0:
+            if d.velocity != 0.0 or d.pending_jump != 0.0:
                 return False
         return True
 
@@ -297,12 +480,11 @@ class CraneEnv(gym.Env):
         """Total velocity change of every drive so far (m/s, rad/s)."""
         return sum(d.velocity_variation for d in self._drives())
 
-    def _record_trace(self, point: tuple[float, float]) -> None:
-        """Keep the payload's last 250 positions for rendering (only with a render mode)."""
-        if self.render_mode is not None:
-            self._trace.append(point)
-            if len(self._trace) > 250:
-                del self._trace[0]
+    def _record_trace(self) -> None:
+        """Keep the payload's last 250 positions for rendering (called with a render mode)."""
+        self._trace.append(self.model.payload_position())  # type: ignore[attr-defined]
+        if len(self._trace) > 250:
+            del self._trace[0]
 
     def _step_info(self, info: dict[str, Any]) -> None:
         """Add family-specific entries to a step's info (default: none)."""

@@ -4,40 +4,29 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from crane_envs.envs.base import CraneEnv, PulseReference
-from crane_envs.envs.vector import CraneVectorEnv
-from crane_envs.metrics import swing_amplitude_scalar, swing_cosine
+from crane_envs.checks import distance_range as _range
+from crane_envs.checks import reset_option as _option
+from crane_envs.envs.base import CraneEnv, PulseReference, within
+from crane_envs.envs.vector import CraneVectorEnv, termination
 from crane_envs.modal import ModalModel
-from crane_envs.physics.checks import MAX_POSITION, interval, real
-from crane_envs.physics.drives import drive_spec
-from crane_envs.physics.fastnp import all_true, count_nonzero
 from crane_envs.physics.planar import (
     PlanarCraneBatch,
     PlanarCraneConfig,
     PlanarCraneModel,
-    acos_array,
-    map_float,
     modal_decomposition,
     mode_amplitudes,
 )
 
+if TYPE_CHECKING:
+    from typing_extensions import Unpack
+
+    from crane_envs.envs.base import DrivenEnvArgs
+
 __all__ = ["PlanarCraneEnv", "PlanarCraneVectorEnv"]
-
-
-def _range(
-    name: str, value: Sequence[float], lower: float = 0.0, upper: float = MAX_POSITION
-) -> tuple[float, float]:
-    """Check a ``(low, high)`` range of move distances, ``lower <= low <= high <= upper``."""
-    return interval(name, value, lower, upper)
-
-
-def _option(name: str, value: Any, unit: str) -> float:
-    """Check a scalar reset option: a finite real number within ±``MAX_POSITION``."""
-    return real(f"options[{name!r}]", value, -MAX_POSITION, MAX_POSITION, unit=unit)
 
 
 class PlanarCraneEnv(CraneEnv):
@@ -203,44 +192,26 @@ class PlanarCraneEnv(CraneEnv):
         rigging_length: float = 0.3,
         max_speed: float = 0.5,
         max_acceleration: float = 1.0,
-        drive_time_constant: float = 0.0,
-        ideal_drive: bool = False,
+        move_distance: Sequence[float] = (0.5, 2.0),
+        rail_limits: Sequence[float] = (-3.0, 3.0),
         hoist_max_speed: float = 0.2,
         hoist_max_acceleration: float = 0.5,
-        cable_length_limits: Sequence[float] = (0.3, 3.0),
-        move_distance: Sequence[float] = (0.5, 2.0),
         hoist_distance: Sequence[float] = (0.0, 0.5),
-        rail_limits: Sequence[float] = (-3.0, 3.0),
-        physics_dt: float = 0.002,
-        control_dt: float = 0.02,
-        episode_duration: float = 20.0,
-        settle_tolerance: float = math.radians(0.5),
-        reward_weights: Mapping[str, float] | None = None,
-        render_mode: str | None = None,
+        cable_length_limits: Sequence[float] = (0.3, 3.0),
+        **settings: Unpack[DrivenEnvArgs],
     ) -> None:
-        ideal = ("ideal_drive", ideal_drive)
-        travel = drive_spec(
-            ("max_speed", max_speed),
-            ("max_acceleration", max_acceleration),
-            ("drive_time_constant", drive_time_constant),
-            ideal,
-        )
-        hoist_spec = drive_spec(
-            ("hoist_max_speed", hoist_max_speed),
-            ("hoist_max_acceleration", hoist_max_acceleration),
-            ("drive_time_constant", 0.0),
-            ideal,
-        )
+        super().__init__(**settings)
+        travel = self._drive("", max_speed, max_acceleration)
         self.config = PlanarCraneConfig(
             cable_length=cable_length,
             payload_mass=payload_mass,
             damping_ratio=damping_ratio,
-            physics_dt=physics_dt,
+            physics_dt=self.physics_dt,
             trolley=travel,
             two_drives=two_drives,
             bridge=travel,
             hoist=hoist,
-            hoist_drive=hoist_spec,
+            hoist_drive=self._drive("hoist_", hoist_max_speed, hoist_max_acceleration, lag=False),
             cable_length_limits=cable_length_limits,  # type: ignore[arg-type]
             double_pendulum=double_pendulum,
             hook_mass=hook_mass,
@@ -255,33 +226,22 @@ class PlanarCraneEnv(CraneEnv):
             raise ValueError(
                 f"move_distance {move_distance!r} does not fit within rail_limits {rail_limits!r}"
             )
-        specs = self.config.drive_specs
-        super().__init__(
-            input_names=self.config.input_names,
-            actuated=actuated,
-            drive_specs=specs,
-            physics_dt=physics_dt,
-            control_dt=control_dt,
-            episode_duration=episode_duration,
-            reward_weights=reward_weights,
-            settle_tolerance=settle_tolerance,
-            render_mode=render_mode,
-        )
         self._n_links = 2 if self.config.double_pendulum else 1
+        links = ("cable", "rigging")[: self._n_links]
+        names = self.config.input_names
+        self._set_inputs(
+            names,
+            actuated,
+            self.config.drive_specs,
+            (
+                *(f"{n}.{q}" for n in names for q in ("error", "velocity", "reference")),
+                *(f"{link}.angle" for link in links),
+                *(f"{link}.rate" for link in links),
+                "cable_length",
+            ),
+        )
         if self._n_links == 2:
             self.mode_names = ("low", "high")
-        links = ("cable", "rigging")[: self._n_links]
-        self.observation_names: tuple[str, ...] = (
-            *(f"{n}.{q}" for n in self.input_names for q in ("error", "velocity", "reference")),
-            *(f"{link}.angle" for link in links),
-            *(f"{link}.rate" for link in links),
-            "cable_length",
-            "time",
-            "reference_time_left",
-            *(f"{a}.previous_action" for a in self.actuated),
-        )
-        """Name of each observation entry (``input.error``, ``input.reference``, ``time``, ...)."""
-        self.observation_space = self._observation_box()
         self.model: PlanarCraneModel | None = None
         self._links: tuple[list[float], list[float]] = ([], [])
         self._modal_cache: tuple[float, ModalModel, np.ndarray] | None = None
@@ -314,7 +274,7 @@ class PlanarCraneEnv(CraneEnv):
                 dh = min(max(dh, lo - cfg.cable_length), hi - cfg.cable_length)
         x0 = -0.5 * d
         self.model = PlanarCraneModel(cfg, x0, options.get("swing"))
-        self._links = self.model.link_state()
+        self._after_physics()
         specs = cfg.drive_specs
         moves = {"bridge" if cfg.two_drives else "trolley": d, "hoist": dh}
         self._references = [
@@ -326,10 +286,8 @@ class PlanarCraneEnv(CraneEnv):
         self._suspension_target = x0 + d
 
     # --------------------------------------------------------------- physics
-    def _simulate(self, commands: list[float]) -> None:
+    def _after_physics(self) -> None:
         assert self.model is not None
-        self.model.set_commands(commands)
-        self.model.step(self.n_substeps)
         self._links = self.model.link_state()
 
     def _modal(self) -> tuple[ModalModel, np.ndarray]:
@@ -366,16 +324,12 @@ class PlanarCraneEnv(CraneEnv):
     def _swing(self) -> float:
         assert self.model is not None
         if self._n_links == 1:
-            angles, rates = self._links
-            return swing_amplitude_scalar(
-                angles[0], rates[0], self.model.cable_length, self.config.gravity
-            )
+            return self.model.swing_amplitude
         return float(np.max(self.mode_amplitudes()))
 
-    def _observation_values(self) -> list[float]:
+    def _state_values(self) -> list[float]:
         m = self.model
         assert m is not None
-        t0 = self._time
         obs: list[float] = []
         refs = self._reference_values()
         for target, drive, ref in zip(self._targets, m._drive_list, refs, strict=True):
@@ -383,10 +337,7 @@ class PlanarCraneEnv(CraneEnv):
         angles, rates = self._links
         obs += angles
         obs += rates
-        obs += [m.cable_length, t0, max(self._reference_duration - t0, 0.0)]
-        obs += self._last_action
-        if self.render_mode is not None:
-            self._record_trace(m.payload_position())
+        obs.append(m.cable_length)
         return obs
 
     def _termination_reason(self) -> str | None:
@@ -395,8 +346,7 @@ class PlanarCraneEnv(CraneEnv):
         for a in self._links[0]:
             if abs(a) > 0.5 * math.pi:
                 return "swing_limit"
-        lo, hi = self.config.rail_limits
-        if not lo <= m.suspension_x <= hi:
+        if not within(self.config.rail_limits, m.suspension_x):
             return "rail_end"
         return None
 
@@ -405,7 +355,7 @@ class PlanarCraneEnv(CraneEnv):
         assert m is not None
         err = m.suspension_x - self._suspension_target
         if self.config.hoist:
-            err = math.hypot(err, m.cable_length - self._targets[-1])
+            return hoist_position_error(err, m.cable_length - self._targets[-1], math.sqrt)
         return abs(err)
 
     def _scene(self) -> dict[str, Any]:
@@ -429,17 +379,16 @@ class PlanarCraneEnv(CraneEnv):
         }
 
 
-def swing_amplitudes(theta: np.ndarray, theta_dot: np.ndarray, length: Any, g: float) -> np.ndarray:
-    """:func:`~crane_envs.metrics.swing_amplitude_scalar` of every crane (rad), bit for bit.
+def hoist_position_error(dx: Any, dl: Any, sqrt: Any) -> Any:
+    """Position error (m) of a hoisted crane: ``sqrt(dx^2 + dl^2)``.
 
-    ``theta`` (rad) and ``theta_dot`` (rad/s) have shape ``(n,)`` or ``(k, n)``
-    (k swings of each crane, one call); ``length`` (m) broadcasts against them.
+    ``dx``: the suspension point's offset from its target (m); ``dl``: the
+    cable length's error (m). One formula for the single env (floats,
+    ``math.sqrt``) and the vector env (arrays, ``numpy.sqrt``): IEEE
+    arithmetic and a correctly rounded square root give both the same
+    result, bit for bit.
     """
-    c = swing_cosine(np.cos(theta), theta_dot, length, g)
-    if all_true(np.abs(c) < 1.0):  # the common case (-1 < c < 1): no branch of the scalar's
-        return acos_array(c)
-    acos = acos_array(np.minimum(np.maximum(c, -1.0), 1.0))
-    return np.where(c <= -1.0, math.pi, np.where(c < 1.0, acos, 0.0))
+    return sqrt(dx * dx + dl * dl)
 
 
 class PlanarCraneVectorEnv(CraneVectorEnv):
@@ -460,7 +409,6 @@ class PlanarCraneVectorEnv(CraneVectorEnv):
         self._suspension_target = np.zeros(n)
         self._links: tuple[list[np.ndarray], list[np.ndarray]] = ([], [])
         self._modal_cache: list[tuple[float, ModalModel, np.ndarray] | None] = [None] * n
-        self._fixed_length = np.full(n, self.config.cable_length)  # (read only)
         return PlanarCraneBatch(self.config, n)
 
     def _load_family(self, i: int, env: Any) -> None:
@@ -478,10 +426,7 @@ class PlanarCraneVectorEnv(CraneVectorEnv):
         cols += angles
         cols += rates
         t0 = self._time
-        length = phys.cable_length
-        if not isinstance(length, np.ndarray):  # a fixed cable: the same length for every crane
-            length = self._fixed_length
-        cols += [length, t0, np.maximum(self._reference_duration - t0, 0.0)]
+        cols += [phys.cable_length, t0, np.maximum(self._reference_duration - t0, 0.0)]
         cols += list(self._last_action)
         return cols
 
@@ -504,8 +449,7 @@ class PlanarCraneVectorEnv(CraneVectorEnv):
         if self.config.double_pendulum:
             self._modes_now = self._mode_table()
             return np.maximum(self._modes_now[0], self._modes_now[1])
-        angles, rates = self._links
-        return swing_amplitudes(angles[0], rates[0], self.physics.cable_length, self.config.gravity)
+        return self.physics.amplitude.copy()
 
     def _mode_swings(self) -> np.ndarray | None:
         return self._modes_now if self.config.double_pendulum else None
@@ -519,18 +463,11 @@ class PlanarCraneVectorEnv(CraneVectorEnv):
         sx = self.physics.suspension_x
         lo, hi = self.config.rail_limits
         rail = (sx < lo) | (sx > hi)  # not lo <= sx <= hi (sx is finite)
-        terminated = over | rail
-        if not count_nonzero(terminated):
-            return terminated, None
-        reasons: list[str | None] = [
-            "swing_limit" if o else ("rail_end" if r else None)
-            for o, r in zip(over.tolist(), rail.tolist(), strict=True)
-        ]
-        return terminated, reasons
+        return termination(over, rail, "rail_end")
 
     def _position_error(self) -> np.ndarray:
         phys = self.physics
         err = phys.suspension_x - self._suspension_target
         if self.config.hoist:
-            err = map_float(math.hypot, err, phys.cable_length - self._targets[-1])
+            return hoist_position_error(err, phys.cable_length - self._targets[-1], np.sqrt)
         return np.abs(err)

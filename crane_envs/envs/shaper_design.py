@@ -11,6 +11,7 @@ import numpy as np
 from gymnasium import spaces
 from numpy.typing import NDArray
 
+from crane_envs.checks import check_zeta, integer, real
 from crane_envs.modal import ModalModel
 
 __all__ = ["ShaperDesignEnv", "residual_vibration"]
@@ -152,21 +153,18 @@ class ShaperDesignEnv(gym.Env):
         self,
         *,
         n_impulses: int = 5,
+        n_band: int = 41,
         frequency_range: Sequence[float] = (2.0, 8.0),
         frequencies: Sequence[float] | None = None,
         damping_range: Sequence[float] = (0.0, 0.0),
         band: float = 0.2,
         max_duration: float = 5.0,
         duration_weight: float = 0.05,
-        n_band: int = 41,
         min_amplitude: float = 0.001,
         render_mode: str | None = None,
     ) -> None:
         super().__init__()
-        if isinstance(n_impulses, bool) or not isinstance(n_impulses, (int, np.integer)):
-            raise ValueError(f"n_impulses must be an integer >= 2, got {n_impulses!r}")
-        if n_impulses < 2:
-            raise ValueError(f"n_impulses must be an integer >= 2, got {n_impulses!r}")
+        n_impulses = integer("n_impulses", n_impulses, 2)
         lo, hi = (float(v) for v in frequency_range)
         if not (math.isfinite(lo) and math.isfinite(hi) and 0.0 < lo <= hi):
             raise ValueError(
@@ -188,16 +186,11 @@ class ShaperDesignEnv(gym.Env):
                 "damping_range must be (low, high) with 0 <= low <= high < 1, "
                 f"got {damping_range!r}"
             )
-        for name, value, ok in (
-            ("band", band, 0.0 <= band < 1.0),
-            ("max_duration", max_duration, max_duration > 0.0),
-            ("duration_weight", duration_weight, duration_weight >= 0.0),
-            ("min_amplitude", min_amplitude, 0.0 <= min_amplitude < 1.0),
-        ):
-            if not (math.isfinite(value) and ok):
-                raise ValueError(f"{name} has an invalid value {value!r} (see the env card)")
-        if isinstance(n_band, bool) or not isinstance(n_band, (int, np.integer)) or n_band < 2:
-            raise ValueError(f"n_band must be an integer >= 2, got {n_band!r}")
+        band = real("band", band, 0.0, 1.0, high_open=True)
+        max_duration = real("max_duration", max_duration, 0.0, low_open=True, unit="s")
+        duration_weight = real("duration_weight", duration_weight, 0.0)
+        min_amplitude = real("min_amplitude", min_amplitude, 0.0, 1.0, high_open=True)
+        n_band = integer("n_band", n_band, 2)
         if render_mode is not None:
             raise ValueError(
                 f"ShaperDesign-v0 has no render modes, got render_mode={render_mode!r}"
@@ -246,9 +239,7 @@ class ShaperDesignEnv(gym.Env):
         else:
             w = float(self.np_random.uniform(*self.frequency_range))
         if "damping_ratio" in opts:
-            z = float(opts["damping_ratio"])
-            if not (math.isfinite(z) and 0.0 <= z < 1.0):
-                raise ValueError(f"options['damping_ratio'] must be in [0, 1), got {z!r}")
+            z = check_zeta(opts["damping_ratio"], "options['damping_ratio']")
         else:
             z = float(self.np_random.uniform(*self.damping_range))
         self._mode = (w, z)

@@ -4,28 +4,25 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
 
-from crane_envs.envs.base import CraneEnv, PulseReference
-from crane_envs.envs.planar import _range, swing_amplitudes
-from crane_envs.envs.vector import CraneVectorEnv
-from crane_envs.metrics import swing_amplitude_scalar, swing_cosine
+from crane_envs.checks import MAX_POSITION, real
+from crane_envs.checks import distance_range as _range
+from crane_envs.envs.base import CraneEnv, DrivenEnvArgs, PulseReference, within
+from crane_envs.envs.vector import CraneVectorEnv, termination
 from crane_envs.modal import ModalModel
-from crane_envs.physics import jit
-from crane_envs.physics.checks import MAX_POSITION, real
-from crane_envs.physics.drives import drive_spec
-from crane_envs.physics.fastnp import count_nonzero
+from crane_envs.physics import tower as phys_tower
 from crane_envs.physics.tower import (
     INPUTS,
     TowerCraneBatch,
     TowerCraneConfig,
     TowerCraneModel,
-    jib_components,
-    jib_frame,
-    swing_angle_rate,
 )
+
+if TYPE_CHECKING:
+    from typing_extensions import Unpack
 
 __all__ = ["TowerCraneEnv", "TowerCraneVectorEnv"]
 
@@ -216,6 +213,8 @@ class TowerCraneEnv(CraneEnv):
         )
     )
 
+    DEFAULTS: ClassVar[DrivenEnvArgs] = {**CraneEnv.DEFAULTS, "physics_dt": 0.02}
+
     def __init__(
         self,
         *,
@@ -238,36 +237,28 @@ class TowerCraneEnv(CraneEnv):
         trolley_max_acceleration: float = 0.6,
         hoist_max_speed: float = 0.2,
         hoist_max_acceleration: float = 0.5,
-        ideal_drive: bool = False,
-        drive_time_constant: float = 0.0,
         radius_limits: Sequence[float] = (0.2, 1.5),
         cable_length_limits: Sequence[float] = (0.3, 2.5),
         workspace: Sequence[float] = (-3.0, 3.0),
-        physics_dt: float = 0.02,
-        control_dt: float = 0.02,
-        episode_duration: float = 20.0,
-        settle_tolerance: float = math.radians(0.5),
-        reward_weights: Mapping[str, float] | None = None,
-        render_mode: str | None = None,
+        **settings: Unpack[DrivenEnvArgs],
     ) -> None:
-        tau, ideal = ("drive_time_constant", drive_time_constant), ("ideal_drive", ideal_drive)
-        specs = {}
-        for name, speed, accel, unit in (
-            ("base", base_max_speed, base_max_acceleration, "m"),
-            ("slew", slew_max_speed, slew_max_acceleration, "rad"),
-            ("trolley", trolley_max_speed, trolley_max_acceleration, "m"),
-            ("hoist", hoist_max_speed, hoist_max_acceleration, "m"),
-        ):
-            specs[name] = drive_spec(
-                (f"{name}_max_speed", speed), (f"{name}_max_acceleration", accel), tau, ideal, unit
+        super().__init__(**settings)
+        specs = {
+            name: self._drive(f"{name}_", speed, accel, unit)
+            for name, speed, accel, unit in (
+                ("base", base_max_speed, base_max_acceleration, "m"),
+                ("slew", slew_max_speed, slew_max_acceleration, "rad"),
+                ("trolley", trolley_max_speed, trolley_max_acceleration, "m"),
+                ("hoist", hoist_max_speed, hoist_max_acceleration, "m"),
             )
+        }
         self.config = TowerCraneConfig(
             cable_length=cable_length,
             payload_mass=payload_mass,
             damping_ratio=damping_ratio,
             trolley_radius=trolley_radius,
             slew_angle=slew_angle,
-            physics_dt=physics_dt,
+            physics_dt=self.physics_dt,
             base=specs["base"],
             slew=specs["slew"],
             trolley=specs["trolley"],
@@ -302,33 +293,22 @@ class TowerCraneEnv(CraneEnv):
             "trolley": cfg.trolley,
             "hoist": cfg.hoist,
         }
-        super().__init__(
-            input_names=INPUTS,
-            actuated=actuated,
-            drive_specs=self._specs,
-            physics_dt=physics_dt,
-            control_dt=control_dt,
-            episode_duration=episode_duration,
-            reward_weights=reward_weights,
-            settle_tolerance=settle_tolerance,
-            render_mode=render_mode,
+        self._set_inputs(
+            INPUTS,
+            actuated,
+            self._specs,
+            (
+                *(f"{n}.{q}" for n in INPUTS for q in ("error", "velocity", "reference")),
+                "swing.radial",
+                "swing.tangential",
+                "swing.radial_rate",
+                "swing.tangential_rate",
+                "jib.cos",
+                "jib.sin",
+                "trolley_radius",
+                "cable_length",
+            ),
         )
-        self.observation_names: tuple[str, ...] = (
-            *(f"{n}.{q}" for n in INPUTS for q in ("error", "velocity", "reference")),
-            "swing.radial",
-            "swing.tangential",
-            "swing.radial_rate",
-            "swing.tangential_rate",
-            "jib.cos",
-            "jib.sin",
-            "trolley_radius",
-            "cable_length",
-            "time",
-            "reference_time_left",
-            *(f"{a}.previous_action" for a in self.actuated),
-        )
-        """Name of each observation entry (``input.error``, ``input.reference``, ``time``, ...)."""
-        self.observation_space = self._observation_box()
         self.mode_names = ("radial", "tangential")
         self.model: TowerCraneModel | None = None
         self._swing_state: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
@@ -388,14 +368,11 @@ class TowerCraneEnv(CraneEnv):
             self._targets[0] + r * math.cos(psi),
             self._targets[1] + r * math.sin(psi),
         )
-        self._swing_state = self.model.jib_frame_swing()
-        self._amplitudes = None
+        self._after_physics()
 
     # --------------------------------------------------------------- physics
-    def _simulate(self, commands: list[float]) -> None:
+    def _after_physics(self) -> None:
         assert self.model is not None
-        self.model.set_commands(commands)
-        self.model.step(self.n_substeps)
         self._swing_state = self.model.jib_frame_swing()
         self._amplitudes = None
 
@@ -414,12 +391,7 @@ class TowerCraneEnv(CraneEnv):
         """Energy-equivalent radial and tangential swing amplitudes now (rad)."""
         assert self.model is not None
         if self._amplitudes is None:
-            radial, tangential, radial_rate, tangential_rate = self._swing_state
-            ln, g = self.model.cable_length, self.config.gravity
-            self._amplitudes = (
-                swing_amplitude_scalar(radial, radial_rate, ln, g),
-                swing_amplitude_scalar(tangential, tangential_rate, ln, g),
-            )
+            self._amplitudes = self.model.swing_amplitudes()
         return self._amplitudes
 
     def _swing(self) -> float:
@@ -428,38 +400,31 @@ class TowerCraneEnv(CraneEnv):
     def _mode_swings(self) -> tuple[float, ...]:
         return self.swing_amplitudes()
 
-    def _observation_values(self) -> list[float]:
+    def _state_values(self) -> list[float]:
         m = self.model
         assert m is not None
-        t0 = self._time
         tg = self._targets
         rf = self._reference_values()
         d0, d1, d2, d3, d4 = m._drive_list
         psi, r, ln = d2.position, d3.position, d4.position
         radial, tangential, radial_rate, tangential_rate = self._swing_state
-        obs = [
+        cos_psi, sin_psi = m.slew_cos_sin()
+        return [
             tg[0] - d0.position, d0.velocity, rf[0],
             tg[1] - d1.position, d1.velocity, rf[1],
             tg[2] - psi, d2.velocity, rf[2],
             tg[3] - r, d3.velocity, rf[3],
             tg[4] - ln, d4.velocity, rf[4],
             radial, tangential, radial_rate, tangential_rate,
-            math.cos(psi), math.sin(psi), r, ln,
-            t0, max(self._reference_duration - t0, 0.0),
+            cos_psi, sin_psi, r, ln,
         ]  # fmt: skip
-        obs += self._last_action
-        if self.render_mode is not None:
-            self._record_trace(m.payload_position())
-        return obs
 
     def _termination_reason(self) -> str | None:
         m = self.model
         assert m is not None
         if m.out_of_reach:
             return "swing_limit"
-        lo, hi = self.config.workspace
-        bx, by = m.base_position
-        if not (lo <= bx <= hi and lo <= by <= hi):
+        if not within(self.config.workspace, *m.base_position):
             return "workspace_end"
         return None
 
@@ -499,37 +464,6 @@ class TowerCraneEnv(CraneEnv):
         }
 
 
-def _swing_loop(
-    dx: Any, dy: Any, dz: Any, wx: Any, wy: Any, dzd: Any, c: Any, s: Any, w: Any, ln: Any,
-    g: float, atan2: Any, state: Any, amplitudes: Any,
-) -> None:  # fmt: skip
-    """Each crane's jib-frame swing and amplitudes, as the single env's (numba compiles it).
-
-    ``dx`` to ``dzd``: the batch's relative state, ``c, s`` the slew angle's
-    cosine and sine, ``w`` its rate, ``ln`` the cable lengths, shape (n,)
-    each; writes the radial and tangential angles and rates into ``state``
-    (4, n) and their amplitudes into ``amplitudes`` (2, n).
-    """
-    for i in range(dx.shape[0]):
-        relative = (dx[i], dy[i], dz[i], wx[i], wy[i], dzd[i])
-        radial, tangential, radial_rate, tangential_rate = jib_frame(
-            relative, c[i], s[i], w[i], atan2
-        )
-        state[0, i], state[1, i] = radial, tangential
-        state[2, i], state[3, i] = radial_rate, tangential_rate
-        amplitudes[0, i] = swing_amplitude_scalar(radial, radial_rate, ln[i], g)
-        amplitudes[1, i] = swing_amplitude_scalar(tangential, tangential_rate, ln[i], g)
-
-
-_SWING_FORMULAS = (
-    jib_frame,
-    jib_components,
-    swing_angle_rate,
-    swing_amplitude_scalar,
-    swing_cosine,
-)
-
-
 class TowerCraneVectorEnv(CraneVectorEnv):
     """Native vector env of ``crane_envs/TowerCrane-v0``: ``num_envs`` cranes in one space.
 
@@ -539,10 +473,9 @@ class TowerCraneVectorEnv(CraneVectorEnv):
     env of the same arguments and seed (see :mod:`crane_envs.envs.vector`).
     Observations, actions, rewards and infos (``swing_radial`` and
     ``swing_tangential`` too) are those of the env card, batched over the
-    cranes. With numba (``pip install "crane-shaping[fast]"``) the common
-    substep and the swing figures run as compiled loops over the cranes,
-    compiled at the first step of a process (2.5 s on a 2-core machine, with
-    numba's import); the results are the same bit for bit.
+    cranes. Its physics is a :class:`~crane_envs.physics.tower.TowerCraneBatch`
+    of ``num_envs`` cranes, the same compiled step as the single env's batch
+    of one.
     """
 
     env_class = TowerCraneEnv
@@ -550,36 +483,14 @@ class TowerCraneVectorEnv(CraneVectorEnv):
     def _make_physics(self) -> TowerCraneBatch:
         n = self.num_envs
         self._target_s = np.zeros((2, n))
-        self._swing_state: tuple[np.ndarray, ...] = ()
-        self._amplitudes = np.zeros((2, n))
         return TowerCraneBatch(self.config, n)
 
     def _load_family(self, i: int, env: Any) -> None:
         self._target_s[:, i] = env._target_s
 
-    def _after_physics(self) -> None:
-        phys = self.physics
-        loop = jit.compiled(_swing_loop, _SWING_FORMULAS)
-        if loop is not None:
-            n = self.num_envs
-            state, amplitudes = np.empty((4, n)), np.empty((2, n))
-            c, s = phys.slew_cos_sin()
-            d = phys.drives
-            loop(
-                *phys.relative_state(), c, s, d[2].velocity, d[4].position, self.config.gravity,
-                jit.math_function("atan2"), state, amplitudes,
-            )  # fmt: skip
-            self._swing_state = (state[0], state[1], state[2], state[3])
-            self._amplitudes = amplitudes
-            return
-        angles, rates = phys.jib_frame_swing()  # shape (2, n) each: radial, tangential
-        self._swing_state = (angles[0], angles[1], rates[0], rates[1])
-        self._amplitudes = swing_amplitudes(
-            angles, rates, phys.drives[4].position, self.config.gravity
-        )
-
     def _observation_columns(self) -> list[Any]:
         d = self.physics.drives
+        o = self.physics.observed
         tg, rf = self._targets, self._ref_now
         cols: list[Any] = []
         for j in range(5):
@@ -587,20 +498,29 @@ class TowerCraneVectorEnv(CraneVectorEnv):
         r, ln = d[3].position, d[4].position
         t0 = self._time
         cols += [
-            *self._swing_state, *self.physics.slew_cos_sin(), r, ln,
+            o[phys_tower.RADIAL], o[phys_tower.TANGENTIAL],
+            o[phys_tower.RADIAL_RATE], o[phys_tower.TANGENTIAL_RATE],
+            o[phys_tower.COS_SLEW], o[phys_tower.SIN_SLEW], r, ln,
             t0, np.maximum(self._reference_duration - t0, 0.0),
         ]  # fmt: skip
         cols += list(self._last_action)
         return cols
 
+    def _amplitudes(self) -> np.ndarray:
+        """Radial and tangential swing amplitudes, shape (2, num_envs) (a copy, rad)."""
+        o = self.physics.observed
+        return o[phys_tower.AMPLITUDE_RADIAL : phys_tower.AMPLITUDE_TANGENTIAL + 1].copy()
+
     def _swing(self) -> np.ndarray:
-        return np.maximum(self._amplitudes[0], self._amplitudes[1])
+        a = self._amplitudes()
+        return np.maximum(a[0], a[1])
 
     def _mode_swings(self) -> np.ndarray:
-        return self._amplitudes
+        return self._amplitudes()
 
     def _step_info(self) -> dict[str, np.ndarray]:
-        return {"swing_radial": self._amplitudes[0], "swing_tangential": self._amplitudes[1]}
+        a = self._amplitudes()
+        return {"swing_radial": a[0], "swing_tangential": a[1]}
 
     def _termination(self) -> tuple[np.ndarray, list[str | None] | None]:
         phys = self.physics
@@ -608,17 +528,11 @@ class TowerCraneVectorEnv(CraneVectorEnv):
         lo, hi = self.config.workspace
         bx, by = phys.drives[0].position, phys.drives[1].position
         outside = (bx < lo) | (bx > hi) | (by < lo) | (by > hi)
-        terminated = out | outside
-        if not count_nonzero(terminated):
-            return terminated, None
-        reasons: list[str | None] = [
-            "swing_limit" if o else ("workspace_end" if w else None)
-            for o, w in zip(out.tolist(), outside.tolist(), strict=True)
-        ]
-        return terminated, reasons
+        return termination(out, outside, "workspace_end")
 
     def _position_error(self) -> np.ndarray:
         phys = self.physics
-        sx, sy = phys.suspension()
+        o = phys.observed
+        sx, sy = o[phys_tower.SUSPENSION_X], o[phys_tower.SUSPENSION_Y]
         dl = phys.drives[4].position - self._targets[4]
         return position_error(sx - self._target_s[0], sy - self._target_s[1], dl, np.sqrt)

@@ -22,7 +22,7 @@ reference, the initial state, from that env's own random generator) and
 computes the episode's metrics; the physics formulas are functions shared
 by the single and the batched models. So crane ``i`` of a vector env reset
 with seed ``s + i`` follows exactly the single env reset with seed ``s + i``,
-observation and reward, bit for bit (``tests/test_vector_envs.py`` checks it
+observation and reward, bit for bit (``tests/crane_envs/envs/test_vector_envs.py`` checks it
 against ``SyncVectorEnv``).
 
 Bad input: actions that are not real numbers of shape ``(num_envs,
@@ -44,12 +44,37 @@ from numpy.typing import NDArray
 
 from crane_envs.envs.base import CraneEnv, real_array, reward_terms
 from crane_envs.metrics import episode_metrics
-from crane_envs.physics.fastnp import all_true, count_nonzero, scalar
 
-__all__ = ["CraneVectorEnv"]
+__all__ = ["CraneVectorEnv", "termination"]
 
 _FloatArray = NDArray[np.float64]
 _BoolArray = NDArray[np.bool_]
+
+
+def termination(
+    swing_limit: _BoolArray, other: _BoolArray, other_reason: str
+) -> tuple[_BoolArray, list[str | None] | None]:
+    """Return which cranes terminate and, if any does, each one's reason (or None).
+
+    ``swing_limit`` marks the cranes whose swing reached its limit
+    (``"swing_limit"``), ``other`` those that ended for the family's other
+    reason (``other_reason``, e.g. ``"rail_end"``); the swing limit wins.
+    """
+    terminated = swing_limit | other
+    if not terminated.any():
+        return terminated, None
+    reasons: list[str | None] = [
+        "swing_limit" if s else (other_reason if o else None)
+        for s, o in zip(swing_limit.tolist(), other.tolist(), strict=True)
+    ]
+    return terminated, reasons
+
+
+def _scalar(value: float) -> NDArray[np.float64]:
+    """Return ``value`` as a read-only 0-d float64 array."""
+    out = np.array(float(value))
+    out.setflags(write=False)
+    return out
 
 
 def _num_envs(value: Any) -> int:
@@ -106,12 +131,12 @@ class CraneVectorEnv(VectorEnv):
         self.episode_duration: float = e0.episode_duration
         self.mode_names: tuple[str, ...] = e0.mode_names
         self._act_index = list(e0._act_index)
-        # the step's constants as 0-d arrays (crane_envs.physics.fastnp.scalar)
-        self._dt0 = scalar(e0.control_dt)
+        # the step's constants as 0-d arrays (numpy operates faster with them than with floats)
+        self._dt0 = _scalar(e0.control_dt)
         nw = e0._neg_weights
-        self._neg_weights = (scalar(nw[0]), scalar(nw[1]), scalar(nw[2]))
-        self._swing_scale0 = scalar(e0.SWING_REWARD_SCALE)
-        self._max_speed0 = [scalar(v) for v in e0._max_speed]
+        self._neg_weights = (_scalar(nw[0]), _scalar(nw[1]), _scalar(nw[2]))
+        self._swing_scale0 = _scalar(e0.SWING_REWARD_SCALE)
+        self._max_speed0 = [_scalar(v) for v in e0._max_speed]
         self._settle_tolerance = e0.settle_tolerance
         n_in, n_act = len(self.input_names), len(self.actuated)
         self._n_act = n_act
@@ -184,7 +209,7 @@ class CraneVectorEnv(VectorEnv):
 
     def _load(self, i: int, env: Any) -> None:
         """Copy crane ``i``'s fresh episode from its single env."""
-        self.physics.load(i, env.model)
+        self.physics.load(i, env.model.batch, 0)
         for j, r in enumerate(env._references):
             self._ref_velocity[j, i] = r.velocity
             self._ref_duration[j, i] = r.duration
@@ -260,9 +285,9 @@ class CraneVectorEnv(VectorEnv):
             raise RuntimeError("call reset() before step()")
         a = self._check_actions(actions)
         resetting = self._autoreset
-        some_reset = bool(count_nonzero(resetting))
-        in_range = all_true(np.abs(a) <= 1.0)  # the common case: nothing to clip (not NaN)
-        if not in_range and not all_true(np.isfinite(a)):
+        some_reset = bool(np.count_nonzero(resetting))
+        in_range = bool(np.all(np.abs(a) <= 1.0))  # the common case: nothing to clip (not NaN)
+        if not in_range and not bool(np.all(np.isfinite(a))):
             finite = np.isfinite(a).all(axis=1)
             bad = np.flatnonzero(~finite & ~resetting)
             if bad.size:
@@ -326,10 +351,10 @@ class CraneVectorEnv(VectorEnv):
         reward = r_swing + r_position + r_effort
         terminated, reasons = self._termination()
         truncated = time >= self.episode_duration - 1e-9
-        if count_nonzero(truncated) and reasons is not None:
+        if np.count_nonzero(truncated) and reasons is not None:
             truncated &= ~terminated
         at_rest = time >= self._reference_duration
-        if count_nonzero(at_rest):
+        if np.count_nonzero(at_rest):
             at_rest &= phys.drives_still()
         # this step's row of each crane's episode history (one row for all when every
         # crane is as far into its episode as the others: no fancy indexing)
@@ -361,7 +386,7 @@ class CraneVectorEnv(VectorEnv):
             truncated = truncated & stepped
             ended = ended & stepped
         self._obs = obs
-        if not all_true(np.isfinite(obs)):  # pragma: no cover - guarded by the physics tests
+        if not bool(np.all(np.isfinite(obs))):  # pragma: no cover - guarded by the physics tests
             bad = np.flatnonzero(~np.isfinite(obs).all(axis=1)).tolist()
             raise RuntimeError(
                 f"non-finite observation in envs {bad}; the simulation diverged "
@@ -395,7 +420,7 @@ class CraneVectorEnv(VectorEnv):
             stepped.fill(True)
         else:
             stepped = ~resetting
-        if count_nonzero(stepped):
+        if np.count_nonzero(stepped):
             masked = resetting is not None
 
             def keep(x: _FloatArray) -> _FloatArray:
@@ -413,7 +438,7 @@ class CraneVectorEnv(VectorEnv):
             for key, values in extra.items():
                 infos[key] = keep(values)
                 infos[f"_{key}"] = stepped
-            if count_nonzero(ended):  # (terminated ones among them)
+            if np.count_nonzero(ended):  # (terminated ones among them)
                 for i in np.flatnonzero(ended).tolist():
                     env_info: dict[str, Any] = {}
                     reason = reasons[i] if (reasons is not None and terminated[i]) else None

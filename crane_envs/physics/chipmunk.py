@@ -1,29 +1,37 @@
 r"""Many bodies and pin joints in one Chipmunk space, their state as numpy arrays.
 
-The batched crane models step ``n`` independent cranes in one pymunk
-(Chipmunk) space: the cranes share no body but the space's static body and
+The crane models step ``n`` independent cranes in one Chipmunk space (pymunk's
+physics engine): the cranes share no body but the space's static body and
 have no shapes, so nothing couples them, and one ``cpSpaceStep`` advances
-them all. Reading and writing each body through pymunk, or even through one
-cffi call per body, would cost more than the physics, so :class:`RawSpace`
-allocates the bodies (and pin joints) side by side in one buffer, initializes
-them with Chipmunk's own ``cpBodyInit`` / ``cpPinJointInit`` and exposes their
-position, velocity and force (and each joint's length and accumulated
-impulse) as strided numpy views on that memory: one numpy operation then
-sets every crane's force for a substep.
+them all. :class:`RawSpace` allocates the bodies (and pin joints) side by
+side in one buffer, initializes them with Chipmunk's own ``cpBodyInit`` /
+``cpPinJointInit`` and exposes their position, velocity and force (and each
+joint's length and accumulated impulse) as strided numpy views on that
+memory, which the models' compiled kernels read and write in place; the
+kernels call ``cpSpaceStep`` itself through :data:`space_step`, a numba
+binding of Chipmunk's symbol (pymunk's extension exports it).
 
-The field offsets are not guessed: :func:`layout` finds them once (lazily) by
-writing sentinel values through Chipmunk's accessor functions into a probe
-body and joint and locating them in the memory, and checks the struct sizes
-against the allocator's. ``tests/test_vector_envs.py`` checks that stepping
-through the views is bit-identical to stepping through the accessors
-(``RawSpace(..., accessors=True)``).
+Why not pymunk's public API: the kernels run every substep of every crane
+in compiled code, and neither pymunk's ``Body`` properties nor its batch API
+(``pymunk.batch``, which copies the selected fields of every body into a
+buffer per call, from Python) can be called from there; one Python call per
+substep would cost more than the physics of a crane. The field offsets are
+not guessed: :func:`layout` finds them once (lazily) by writing sentinel
+values through Chipmunk's accessor functions into a probe body and joint and
+locating them in the memory, and checks the struct sizes against the
+allocator's; ``tests/crane_envs/physics/test_planar_physics.py`` checks the kernels against a
+simulation through pymunk's public API.
 
 Chipmunk's solver warm-starts each joint with the impulse it applied in the
 previous step (scaled by ``dt / previous dt``, 0 on a space's first step). A
-fresh joint starts from zero; :meth:`RawSpace.reset_joints` sets that impulse
-back to zero, so a crane reset in a running space continues exactly as one
-built in a new space. Pickling keeps the impulses and the previous step
-length, so a restored space continues bit for bit.
+fresh joint starts from zero; resetting a crane sets that impulse back to
+zero, so a crane reset in a running space continues exactly as one built in
+a new space. Pickling keeps the impulses and the previous step length, so a
+restored space continues bit for bit.
+
+Importing this module makes the symbols of pymunk's Chipmunk library visible
+to numba's linker (``llvmlite.binding.load_library_permanently`` of the
+already loaded library); it changes nothing else.
 """
 
 from __future__ import annotations
@@ -33,12 +41,19 @@ import functools
 import weakref
 from typing import Any
 
+import llvmlite.binding
 import numpy as np
+import pymunk._chipmunk
+from numba import types
 from numpy.typing import NDArray
 from pymunk._chipmunk import ffi as _ffi
 from pymunk._chipmunk import lib as _cp
 
-__all__ = ["STRIDE", "Layout", "RawSpace", "layout"]
+__all__ = ["STRIDE", "Layout", "RawSpace", "layout", "space_step"]
+
+llvmlite.binding.load_library_permanently(pymunk._chipmunk.__file__)
+space_step: Any = types.ExternalFunction("cpSpaceStep", types.void(types.uintp, types.float64))
+"""``cpSpaceStep(space, dt)`` for compiled code: the space's address (an integer) and s."""
 
 STRIDE = 512
 """Bytes reserved per body and per joint (Chipmunk 7: 272 and 216)."""
@@ -168,9 +183,6 @@ class RawSpace:
         Solver iterations per step.
     positions : ndarray, shape (n_bodies, 2)
         Initial positions (m); joints are created between them.
-    accessors : bool
-        Read and write through Chipmunk's accessor functions (one call per
-        body) instead of the memory views: slower, bit-identical; for tests.
 
     Attributes
     ----------
@@ -188,7 +200,6 @@ class RawSpace:
         gravity: tuple[float, float],
         iterations: int,
         positions: NDArray[np.float64],
-        accessors: bool = False,
     ) -> None:
         self._args = (
             np.array(masses, dtype=float),
@@ -197,7 +208,6 @@ class RawSpace:
             tuple(gravity),
             int(iterations),
         )
-        self.accessors = bool(accessors)
         self._build(np.asarray(positions, dtype=float), None)
 
     def _build(self, positions: NDArray[np.float64], state: dict[str, Any] | None) -> None:
@@ -208,6 +218,8 @@ class RawSpace:
         self._joint_mem = _ffi.new("char[]", max(nj, 1) * STRIDE)
         space = _cp.cpSpaceNew()
         self._space = space
+        self.address = int(_ffi.cast("uintptr_t", space))
+        """The ``cpSpace``'s address, for :data:`space_step`."""
         self._finalizer = weakref.finalize(
             self, _free_space, space, (self._body_mem, self._joint_mem)
         )
@@ -259,45 +271,6 @@ class RawSpace:
         self._stepped = True
         self._dt = dt
 
-    # The accessor path: the same reads and writes through Chipmunk's functions.
-    def get_state(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-        """Return copies of every body's position and velocity, shape (n_bodies, 2) each."""
-        if not self.accessors:
-            return self.position.copy(), self.velocity.copy()
-        ps = [_cp.cpBodyGetPosition(b) for b in self._bodies]
-        vs = [_cp.cpBodyGetVelocity(b) for b in self._bodies]
-        p = np.array([(q.x, q.y) for q in ps], dtype=float)
-        v = np.array([(q.x, q.y) for q in vs], dtype=float)
-        return p.reshape(-1, 2), v.reshape(-1, 2)
-
-    def set_forces(self, fx: NDArray[np.float64], fy: NDArray[np.float64] | None = None) -> None:
-        """Set every body's force for the next step (N); ``fy`` None keeps it zero."""
-        if not self.accessors:
-            self.force[:, 0] = fx
-            if fy is not None:
-                self.force[:, 1] = fy
-            return
-        ys = np.zeros(len(self._bodies)) if fy is None else fy
-        for b, x, y in zip(self._bodies, fx.tolist(), np.asarray(ys).tolist(), strict=True):
-            _cp.cpBodySetForce(b, (x, y))
-
-    def set_velocity_xy(self, x: NDArray[np.float64], y: NDArray[np.float64]) -> None:
-        """Set every body's velocity (m/s) from its x and y components."""
-        if not self.accessors:
-            self.velocity[:, 0] = x
-            self.velocity[:, 1] = y
-            return
-        self.set_velocities(np.stack([x, y], axis=1))
-
-    def set_velocities(self, v: NDArray[np.float64], index: Any = slice(None)) -> None:
-        """Set the velocities of bodies ``index`` (m/s), shape (len(index), 2)."""
-        if not self.accessors:
-            self.velocity[index] = v
-            return
-        ids = np.arange(len(self._bodies))[index]
-        for i, (x, y) in zip(ids.tolist(), np.asarray(v).reshape(-1, 2).tolist(), strict=True):
-            _cp.cpBodySetVelocity(self._bodies[i], (x, y))
-
     def set_positions(self, p: NDArray[np.float64], index: Any = slice(None)) -> None:
         """Set the positions of bodies ``index`` (m), shape (len(index), 2).
 
@@ -308,25 +281,11 @@ class RawSpace:
         for i, (x, y) in zip(ids.tolist(), np.asarray(p).reshape(-1, 2).tolist(), strict=True):
             _cp.cpBodySetPosition(self._bodies[i], (x, y))
 
-    def set_distances(self, d: NDArray[np.float64], index: Any = slice(None)) -> None:
-        """Set the lengths of joints ``index`` (m)."""
-        if not self.accessors:
-            self.distance[index] = d
-            return
-        ids = np.arange(len(self._joints))[index]
-        for i, x in zip(ids.tolist(), np.asarray(d).reshape(-1).tolist(), strict=True):
-            _cp.cpPinJointSetDist(self._joints[i], x)
-
-    def reset_joints(self, index: Any) -> None:
-        """Forget the warm-start impulse of joints ``index`` (as for fresh joints)."""
-        self.impulse[index] = 0.0
-
     # ---------------------------------------------------------------- pickling
     def __getstate__(self) -> dict[str, Any]:
         """Pickle the bodies' and joints' state (the memory is rebuilt on restore)."""
         return {
             "args": self._args,
-            "accessors": self.accessors,
             "position": self.position.copy(),
             "velocity": self.velocity.copy(),
             "distance": self.distance.copy(),
@@ -338,5 +297,4 @@ class RawSpace:
     def __setstate__(self, state: dict[str, Any]) -> None:
         """Rebuild the space and restore every body and joint."""
         self._args = state["args"]
-        self.accessors = state["accessors"]
         self._build(state["position"], state)

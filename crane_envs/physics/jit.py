@@ -1,107 +1,31 @@
-"""Optional numba compilation of the batch models' per-crane loops (the ``fast`` extra).
+"""How the physics kernels are compiled: numba, IEEE arithmetic, cached on disk.
 
-With numba installed (``pip install "crane-shaping[fast]"``), a batch model
-runs its common substep as one compiled loop over the cranes, written in
-plain Python over floats with the model's shared formulas (the functions
-the single model calls), instead of some hundred numpy calls on arrays of
-a few dozen elements. Without numba the batch models take their numpy path;
-both give the single model's result bit for bit (``tests/test_vector_envs.py``
-runs both, and the loops interpreted by Python): numba compiles IEEE
-arithmetic as written (no fast-math, so no fused multiply-add), and its
-``cos``, ``sin``, ``atan2``, ``acos`` and ``sqrt`` give ``math``'s values
-(the C library's; a test compares them on 20 000 inputs). The tower's
-vector env uses it (:class:`~crane_envs.physics.tower.TowerCraneBatch`'s
-substep, :class:`~crane_envs.envs.tower.TowerCraneVectorEnv`'s swing
-figures).
+Every model's step is one compiled kernel over its cranes (the single env's
+model is a batch of one), so there is one implementation of each model's
+step. :func:`jit` compiles with numba's ``njit`` without fast-math, so the
+arithmetic is IEEE as written (no fused multiply-add, no reassociation), and
+``math``'s functions are the C library's (those CPython's ``math`` calls);
+with numpy's error model, so that a division by zero gives inf or NaN; and
+with the compiled code cached on disk (``__pycache__`` beside the source, or
+numba's user cache where that is not writable), so that a process after the
+first loads the kernels instead of compiling them again.
 
-Nothing is imported or compiled at import time: :func:`compiled` imports
-numba at its first call and returns the same compiled function every time;
-numba compiles a loop when it is first run (the tower's two took 2.5 s here,
-once per process).
+Nothing is compiled at import time: numba compiles a kernel at its first
+call (and ``NUMBA_DISABLE_JIT=1`` runs the same kernels as plain Python).
 """
 
 from __future__ import annotations
 
-import contextlib
-import functools
-import math
-from collections.abc import Callable, Iterator
-from typing import Any
+from typing import Any, TypeVar
 
-__all__ = ["available", "compiled", "math_function", "numpy_only"]
+import numba
 
-_NUMPY_ONLY = [False]
-"""Whether :func:`numpy_only` is in force (a one-item list: set in place)."""
+__all__ = ["jit"]
+
+_F = TypeVar("_F")
 
 
-@contextlib.contextmanager
-def numpy_only() -> Iterator[None]:
-    """Within the block, :func:`compiled` returns None: the batch models take their numpy path.
-
-    To time that path (``python -m crane_envs.bench --numpy-only``) and test
-    it on a machine with numba.
-    """
-    before = _NUMPY_ONLY[0]
-    _NUMPY_ONLY[0] = True
-    try:
-        yield
-    finally:
-        _NUMPY_ONLY[0] = before
-
-
-@functools.cache
-def _numba() -> Any:
-    try:
-        import numba
-    except ImportError:
-        return None
-    return numba
-
-
-def available() -> bool:
-    """Whether numba is installed and :func:`numpy_only` is not in force."""
-    return not _NUMPY_ONLY[0] and _numba() is not None
-
-
-@functools.cache
-def _compile(loop: Callable[..., Any], formulas: tuple[Callable[..., Any], ...]) -> Any:
-    from numba.extending import register_jitable
-
-    for f in formulas:  # callable from compiled code, unchanged for Python callers
-        register_jitable(f)
-    # error_model="numpy": a float division by zero gives inf or nan, as in numpy
-    return _numba().njit(error_model="numpy")(loop)
-
-
-def compiled(
-    loop: Callable[..., Any], formulas: tuple[Callable[..., Any], ...] = ()
-) -> Callable[..., Any] | None:
-    """Return ``loop`` compiled by numba, or None without numba or within :func:`numpy_only`.
-
-    ``formulas`` are the plain-Python functions ``loop`` calls (registered
-    with numba's ``register_jitable``: Python callers still get the Python
-    function). Where a shared formula takes a maths function (``sqrt``,
-    ``atan2``), the loop takes :func:`math_function`'s as an argument.
-    """
-    if not available():
-        return None
-    return _compile(loop, tuple(formulas))
-
-
-def _sqrt(x: float) -> float:
-    return math.sqrt(x)
-
-
-def _atan2(y: float, x: float) -> float:
-    return math.atan2(y, x)
-
-
-_MATHS = {"sqrt": _sqrt, "atan2": _atan2}
-
-
-@functools.cache
-def math_function(name: str) -> Callable[..., float]:
-    """numba-compiled ``math.<name>`` (``"sqrt"`` or ``"atan2"``), to pass to a compiled loop."""
-    if name not in _MATHS:
-        raise ValueError(f"name must be one of {sorted(_MATHS)}, got {name!r}")
-    return _numba().njit(_MATHS[name])
+def jit(function: _F) -> _F:
+    """Return ``function`` compiled as every physics kernel is (see the module notes)."""
+    compiled: Any = numba.njit(cache=True, error_model="numpy")(function)
+    return compiled

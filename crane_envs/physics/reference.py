@@ -5,7 +5,7 @@ This module is written independently of the pymunk models in
 is derived here from first principles (Newton for the single pendulum,
 Lagrange for the double pendulum) and integrated with
 :func:`scipy.integrate.solve_ivp` at tight tolerances. It imports only numpy,
-scipy and the standard library.
+scipy, the standard library and the argument checks of :mod:`crane_envs.checks`.
 
 Conventions
 -----------
@@ -45,15 +45,27 @@ import itertools
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any, TypedDict
 
 import numpy as np
 import numpy.typing as npt
 from scipy.integrate import solve_ivp
 from scipy.special import ellipk
 
+from crane_envs.checks import (
+    check_finite,
+    check_output_times,
+    check_positive,
+    check_time_span,
+    check_zeta,
+)
+
+if TYPE_CHECKING:
+    from typing_extensions import Unpack
+
 __all__ = [
     "DoublePendulumSolution",
+    "IntegrationArgs",
     "LengthProfile",
     "LinearizedDoublePendulum",
     "MotionProfile",
@@ -82,56 +94,16 @@ ScalarProfile = Callable[[float], float]
 #: A cable-length profile ``t -> (l, l_dot, l_ddot)`` in (m, m/s, m/s^2).
 LengthProfile = Callable[[float], tuple[float, float, float]]
 
+#: A prescribed coordinate ``t -> (q, q_dot, q_ddot)``: (m, m/s, m/s^2) for a
+#: position, radius or length, (rad, rad/s, rad/s^2) for an angle.
+MotionProfile = Callable[[float], tuple[float, float, float]]
+
 _METHOD = "DOP853"
 
 
 # --------------------------------------------------------------------------- #
-# Argument validation
+# Inputs (the argument checks are those of crane_envs.checks)
 # --------------------------------------------------------------------------- #
-def _positive(name: str, value: float) -> float:
-    """Return ``value`` as float, or raise ``ValueError`` unless finite and > 0."""
-    try:
-        v = float(value)
-    except (TypeError, ValueError) as exc:
-        raise ValueError(f"{name} must be a positive finite number, got {value!r}") from exc
-    if not math.isfinite(v) or v <= 0.0:
-        raise ValueError(f"{name} must be a positive finite number, got {value!r}")
-    return v
-
-
-def _finite(name: str, value: float) -> float:
-    """Return ``value`` as float, or raise ``ValueError`` unless finite."""
-    try:
-        v = float(value)
-    except (TypeError, ValueError) as exc:
-        raise ValueError(f"{name} must be a finite number, got {value!r}") from exc
-    if not math.isfinite(v):
-        raise ValueError(f"{name} must be a finite number, got {value!r}")
-    return v
-
-
-def _damping_ratio(value: float) -> float:
-    """Validate a damping ratio in ``[0, 1)``."""
-    try:
-        zeta = float(value)
-    except (TypeError, ValueError) as exc:
-        raise ValueError(f"damping_ratio must be in [0, 1), got {value!r}") from exc
-    if not (0.0 <= zeta < 1.0):  # also rejects NaN
-        raise ValueError(f"damping_ratio must be in [0, 1), got {value!r}")
-    return zeta
-
-
-def _time_span(t_span: Sequence[float]) -> tuple[float, float]:
-    """Validate ``t_span = (t0, t1)`` with finite ``t1 > t0``."""
-    try:
-        t0, t1 = (float(v) for v in t_span)
-    except (TypeError, ValueError) as exc:
-        raise ValueError(f"t_span must be a pair (t0, t1), got {t_span!r}") from exc
-    if not (math.isfinite(t0) and math.isfinite(t1)) or t1 <= t0:
-        raise ValueError(f"t_span must be finite with t1 > t0, got {t_span!r}")
-    return t0, t1
-
-
 def _breakpoints(breakpoints: Sequence[float], t0: float, t1: float) -> np.ndarray:
     """Return the segment edges ``[t0, b..., t1]`` (sorted, unique, inside the span)."""
     b = np.asarray(breakpoints, dtype=float).ravel()
@@ -139,22 +111,6 @@ def _breakpoints(breakpoints: Sequence[float], t0: float, t1: float) -> np.ndarr
         raise ValueError("breakpoints must be finite times (s)")
     inner = np.unique(b[(b > t0) & (b < t1)])
     return np.concatenate(([t0], inner, [t1]))
-
-
-def _output_times(t_eval: npt.ArrayLike | None, t0: float, t1: float) -> np.ndarray | None:
-    """Validate ``t_eval``: 1-D, finite, strictly increasing, inside ``t_span``."""
-    if t_eval is None:
-        return None
-    te = np.asarray(t_eval, dtype=float)
-    if te.ndim != 1 or te.size == 0:
-        raise ValueError("t_eval must be a non-empty 1-D array of times (s)")
-    if not np.all(np.isfinite(te)):
-        raise ValueError("t_eval must be finite")
-    if np.any(np.diff(te) <= 0.0):
-        raise ValueError("t_eval must be strictly increasing")
-    if te[0] < t0 or te[-1] > t1:
-        raise ValueError("t_eval must lie inside t_span")
-    return te
 
 
 def _acceleration_profile(
@@ -165,36 +121,40 @@ def _acceleration_profile(
         return lambda t: 0.0
     if callable(suspension_acceleration):
         return suspension_acceleration
-    a = _finite("suspension_acceleration", suspension_acceleration)
+    a = check_finite(suspension_acceleration, "suspension_acceleration")
     return lambda t: a
 
 
-def _length_profile(cable_length: LengthProfile | float) -> tuple[LengthProfile, bool]:
-    """Normalize the cable length to a callable ``t -> (l, l_dot, l_ddot)``.
+def _motion_profile(
+    name: str, profile: MotionProfile | float, *, positive: bool = False
+) -> MotionProfile:
+    """Normalize a coordinate to a checked callable ``t -> (q, q_dot, q_ddot)``.
 
-    Returns the callable and whether the length is constant.
+    A number is a constant coordinate (finite; ``> 0`` with ``positive``). A
+    callable is wrapped so that every value it returns is checked. The cable
+    length (``positive``: it must stay > 0) and the tower's coordinates.
     """
-    if callable(cable_length):
-        profile = cable_length
+    if callable(profile):
+        func = profile
 
         def checked(t: float) -> tuple[float, float, float]:
             try:
-                ell, l_dot, l_ddot = (float(v) for v in profile(t))
+                q, q_dot, q_ddot = (float(v) for v in func(t))
             except (TypeError, ValueError) as exc:
                 raise ValueError(
-                    "cable_length callable must return (l, l_dot, l_ddot) as three numbers"
+                    f"{name} callable must return (q, q_dot, q_ddot) as three numbers"
                 ) from exc
-            if not (math.isfinite(ell) and math.isfinite(l_dot) and math.isfinite(l_ddot)):
-                raise ValueError(f"cable_length profile is not finite at t = {t!r} s")
-            if ell <= 0.0:
-                raise ValueError(
-                    f"cable_length must stay positive, got l = {ell!r} m at t = {t!r} s"
-                )
-            return ell, l_dot, l_ddot
+            if not (math.isfinite(q) and math.isfinite(q_dot) and math.isfinite(q_ddot)):
+                raise ValueError(f"{name} profile is not finite at t = {t!r} s")
+            if positive and q <= 0.0:
+                raise ValueError(f"{name} must stay positive, got {q!r} at t = {t!r} s")
+            return q, q_dot, q_ddot
 
-        return checked, False
-    l0 = _positive("cable_length", cable_length)
-    return (lambda t: (l0, 0.0, 0.0)), True
+        return checked
+    if isinstance(profile, bool):  # a bool is not a coordinate
+        raise ValueError(f"{name} must be a number or a callable, got {profile!r}")
+    q0 = check_positive(profile, name) if positive else check_finite(profile, name)
+    return lambda t: (q0, 0.0, 0.0)
 
 
 # --------------------------------------------------------------------------- #
@@ -213,6 +173,13 @@ class _Trajectory:
     y: np.ndarray  # (n, N)
     seg_lo: np.ndarray  # (N,) left edge of the segment each output belongs to
     seg_hi: np.ndarray  # (N,) right edge
+
+    def input_times(self) -> list[float]:
+        """Each output time clamped inside its segment: where the inputs are read there (s)."""
+        return [
+            _clamp(float(t), float(lo), float(hi))
+            for t, lo, hi in zip(self.t, self.seg_lo, self.seg_hi, strict=True)
+        ]
 
 
 def _integrate(
@@ -279,11 +246,79 @@ def _integrate(
     )
 
 
+class IntegrationArgs(TypedDict, total=False):
+    """The keywords every ``simulate_*`` function takes to control its integration."""
+
+    breakpoints: Sequence[float]
+    """Times (s) where an input is discontinuous: the integration restarts there."""
+    t_eval: npt.ArrayLike | None
+    """Output times (s), strictly increasing, inside the span; None: the solver's own steps."""
+    rtol: float
+    """Relative tolerance of :func:`scipy.integrate.solve_ivp` (DOP853); default 1e-10."""
+    atol: float
+    """Absolute tolerance; default 1e-12."""
+
+
+@dataclass(frozen=True, eq=False)
+class _Integration:
+    """The checked integration of a span: segment edges, output times, tolerances."""
+
+    edges: np.ndarray
+    t_eval: np.ndarray | None
+    rtol: float
+    atol: float
+
+    def check_on_edges(self, profile: Callable[[float], object]) -> None:
+        """Read ``profile`` at both ends of every segment, so that it raises before integrating.
+
+        A length reaching zero is a singularity the solver could only fail on.
+        """
+        for lo, hi in itertools.pairwise(self.edges):
+            profile(_clamp(float(lo), float(lo), float(hi)))
+            profile(_clamp(float(hi), float(lo), float(hi)))
+
+    def solve(
+        self, rhs: Callable[[float, np.ndarray, float, float], np.ndarray], y0: np.ndarray
+    ) -> _Trajectory:
+        """Integrate ``y' = rhs(t, y, lo, hi)`` from ``y0`` (see :func:`_integrate`)."""
+        return _integrate(rhs, y0, self.edges, self.t_eval, self.rtol, self.atol)
+
+
+def _integration(
+    t0: float,
+    t1: float,
+    *,
+    breakpoints: Sequence[float] = (),
+    t_eval: npt.ArrayLike | None = None,
+    rtol: float = 1e-10,
+    atol: float = 1e-12,
+) -> _Integration:
+    """Check the integration keywords (:class:`IntegrationArgs`) for the span ``[t0, t1]`` (s)."""
+    return _Integration(
+        _breakpoints(breakpoints, t0, t1), check_output_times(t_eval, t0, t1), rtol, atol
+    )
+
+
 def _frozen(a: np.ndarray) -> np.ndarray:
     """Return a read-only contiguous float copy of ``a``."""
     out = np.array(a, dtype=float)
     out.setflags(write=False)
     return out
+
+
+def _link_end(length: str, angle: str, axis: str, doc: str) -> property:
+    r"""Return a property: a link's end relative to its pivot along ``axis`` (m).
+
+    ``x`` is :math:`l\sin\theta`, ``y`` is :math:`-l\cos\theta`, with
+    :math:`l` and :math:`\theta` the solution's fields named ``length`` and
+    ``angle``.
+    """
+
+    def end(self: Any) -> np.ndarray:
+        ell, theta = getattr(self, length), getattr(self, angle)
+        return ell * np.sin(theta) if axis == "x" else -ell * np.cos(theta)
+
+    return property(end, doc=doc)
 
 
 # --------------------------------------------------------------------------- #
@@ -315,15 +350,8 @@ class PendulumSolution:
     cable_length: np.ndarray
     cable_tension_per_mass: np.ndarray
 
-    @property
-    def x_rel(self) -> np.ndarray:
-        r"""Payload x relative to the suspension point, :math:`l\sin\theta` (m)."""
-        return self.cable_length * np.sin(self.theta)
-
-    @property
-    def y_rel(self) -> np.ndarray:
-        r"""Payload y relative to the suspension point, :math:`-l\cos\theta` (m)."""
-        return -self.cable_length * np.cos(self.theta)
+    x_rel = _link_end("cable_length", "theta", "x", "Payload x from the suspension point (m).")
+    y_rel = _link_end("cable_length", "theta", "y", "Payload y from the suspension point (m).")
 
 
 def simulate_pendulum(
@@ -335,10 +363,7 @@ def simulate_pendulum(
     suspension_acceleration: ScalarProfile | float | None = None,
     damping_ratio: float = 0.0,
     g: float = G_DEFAULT,
-    breakpoints: Sequence[float] = (),
-    t_eval: npt.ArrayLike | None = None,
-    rtol: float = 1e-10,
-    atol: float = 1e-12,
+    **integration: Unpack[IntegrationArgs],
 ) -> PendulumSolution:
     r"""Integrate the exact planar pendulum with a moving trolley and a hoist.
 
@@ -425,20 +450,15 @@ def simulate_pendulum(
     >>> bool(abs(sol.theta[0] - 0.1) < 1e-15)
     True
     """
-    t0, t1 = _time_span(t_span)
-    th0 = _finite("theta0", theta0)
-    thd0 = _finite("theta_dot0", theta_dot0)
-    length, _ = _length_profile(cable_length)
+    t0, t1 = check_time_span(t_span)
+    th0 = check_finite(theta0, "theta0")
+    thd0 = check_finite(theta_dot0, "theta_dot0")
+    length = _motion_profile("cable_length", cable_length, positive=True)
     accel = _acceleration_profile(suspension_acceleration)
-    zeta = _damping_ratio(damping_ratio)
-    g = _positive("g", g)
-    edges = _breakpoints(breakpoints, t0, t1)
-    te = _output_times(t_eval, t0, t1)
-    # Validate the length profile at both ends of every segment before integrating
-    # (a length reaching zero is a singularity the solver could only fail on).
-    for lo, hi in itertools.pairwise(edges):
-        length(_clamp(float(lo), float(lo), float(hi)))
-        length(_clamp(float(hi), float(lo), float(hi)))
+    zeta = check_zeta(damping_ratio, "damping_ratio")
+    g = check_positive(g, "g")
+    run = _integration(t0, t1, **integration)
+    run.check_on_edges(length)
 
     def rhs(t: float, y: np.ndarray, lo: float, hi: float) -> np.ndarray:
         tc = _clamp(t, lo, hi)
@@ -449,13 +469,12 @@ def simulate_pendulum(
         thdd = -(g * math.sin(th) + a_s * math.cos(th) + (2.0 * l_dot + c * ell) * thd) / ell
         return np.array([thd, thdd])
 
-    traj = _integrate(rhs, np.array([th0, thd0]), edges, te, rtol, atol)
+    traj = run.solve(rhs, np.array([th0, thd0]))
 
     n = traj.t.size
     lengths = np.empty(n)
     tension = np.empty(n)
-    for i in range(n):
-        tc = _clamp(float(traj.t[i]), float(traj.seg_lo[i]), float(traj.seg_hi[i]))
+    for i, tc in enumerate(traj.input_times()):
         ell, l_dot, l_ddot = length(tc)
         a_s = float(accel(tc))
         c = 2.0 * zeta * math.sqrt(g / ell)
@@ -501,6 +520,19 @@ class LinearizedDoublePendulum:
     damping: np.ndarray
     input_vector: np.ndarray
     frequencies: np.ndarray
+
+
+def _double_pendulum_parameters(
+    cable_length: float, rigging_length: float, hook_mass: float, payload_mass: float, g: float
+) -> tuple[float, float, float, float, float]:
+    """Check the double pendulum's ``(l1, l2, m1, m2, g)`` (m, m, kg, kg, m/s^2), all > 0."""
+    return (
+        check_positive(cable_length, "cable_length"),
+        check_positive(rigging_length, "rigging_length"),
+        check_positive(hook_mass, "hook_mass"),
+        check_positive(payload_mass, "payload_mass"),
+        check_positive(g, "g"),
+    )
 
 
 def double_pendulum_frequencies(
@@ -553,11 +585,9 @@ def double_pendulum_frequencies(
     (float, float)
         :math:`(\omega_1, \omega_2)` in rad/s, ascending.
     """
-    l1 = _positive("cable_length", cable_length)
-    l2 = _positive("rigging_length", rigging_length)
-    m1 = _positive("hook_mass", hook_mass)
-    m2 = _positive("payload_mass", payload_mass)
-    g = _positive("g", g)
+    l1, l2, m1, m2, g = _double_pendulum_parameters(
+        cable_length, rigging_length, hook_mass, payload_mass, g
+    )
     mt = m1 + m2
     a = m1 * l1 * l2
     b = mt * g * (l1 + l2)
@@ -610,12 +640,10 @@ def double_pendulum_linear_matrices(
     LinearizedDoublePendulum
         The matrices and the eigenfrequencies (rad/s).
     """
-    l1 = _positive("cable_length", cable_length)
-    l2 = _positive("rigging_length", rigging_length)
-    m1 = _positive("hook_mass", hook_mass)
-    m2 = _positive("payload_mass", payload_mass)
-    zeta = _damping_ratio(damping_ratio)
-    g = _positive("g", g)
+    l1, l2, m1, m2, g = _double_pendulum_parameters(
+        cable_length, rigging_length, hook_mass, payload_mass, g
+    )
+    zeta = check_zeta(damping_ratio, "damping_ratio")
     w1, w2 = double_pendulum_frequencies(l1, l2, m1, m2, g)
     mass = np.array([[(m1 + m2) * l1 * l1, m2 * l1 * l2], [m2 * l1 * l2, m2 * l2 * l2]])
     stiffness = np.array([[(m1 + m2) * g * l1, 0.0], [0.0, m2 * g * l2]])
@@ -653,15 +681,8 @@ class DoublePendulumSolution:
     cable_length: float
     rigging_length: float
 
-    @property
-    def hook_x_rel(self) -> np.ndarray:
-        r"""Hook x relative to the suspension point, :math:`l_1\sin\theta_1` (m)."""
-        return self.cable_length * np.sin(self.theta1)
-
-    @property
-    def hook_y_rel(self) -> np.ndarray:
-        r"""Hook y relative to the suspension point, :math:`-l_1\cos\theta_1` (m)."""
-        return -self.cable_length * np.cos(self.theta1)
+    hook_x_rel = _link_end("cable_length", "theta1", "x", "Hook x from the suspension point (m).")
+    hook_y_rel = _link_end("cable_length", "theta1", "y", "Hook y from the suspension point (m).")
 
     @property
     def payload_x_rel(self) -> np.ndarray:
@@ -685,10 +706,7 @@ def simulate_double_pendulum(
     suspension_acceleration: ScalarProfile | float | None = None,
     damping_ratio: float = 0.0,
     g: float = G_DEFAULT,
-    breakpoints: Sequence[float] = (),
-    t_eval: npt.ArrayLike | None = None,
-    rtol: float = 1e-10,
-    atol: float = 1e-12,
+    **integration: Unpack[IntegrationArgs],
 ) -> DoublePendulumSolution:
     r"""Integrate the exact hook/payload double pendulum under a moving trolley.
 
@@ -759,7 +777,7 @@ def simulate_double_pendulum(
     ValueError
         If an argument is invalid; the message names it.
     """
-    t0, t1 = _time_span(t_span)
+    t0, t1 = check_time_span(t_span)
     try:
         s0 = np.asarray(state0, dtype=float).ravel()
     except (TypeError, ValueError) as exc:
@@ -775,8 +793,7 @@ def simulate_double_pendulum(
     m1, m2 = float(hook_mass), float(payload_mass)
     g = float(g)
     accel = _acceleration_profile(suspension_acceleration)
-    edges = _breakpoints(breakpoints, t0, t1)
-    te = _output_times(t_eval, t0, t1)
+    run = _integration(t0, t1, **integration)
 
     mt = m1 + m2
     c11, c12 = float(lin.damping[0, 0]), float(lin.damping[0, 1])
@@ -807,7 +824,7 @@ def simulate_double_pendulum(
         acc2 = (m11 * f2 - m12 * f1) / det
         return np.array([w1, w2, acc1, acc2])
 
-    traj = _integrate(rhs, s0, edges, te, rtol, atol)
+    traj = run.solve(rhs, s0)
     return DoublePendulumSolution(
         t=_frozen(traj.t),
         theta1=_frozen(traj.y[0]),
@@ -841,7 +858,7 @@ def small_swing_frequency(length: float, g: float = G_DEFAULT) -> float:
     float
         :math:`\omega_0` (rad/s).
     """
-    return math.sqrt(_positive("g", g) / _positive("length", length))
+    return math.sqrt(check_positive(g, "g") / check_positive(length, "length"))
 
 
 def large_swing_period(length: float, amplitude: float, g: float = G_DEFAULT) -> float:
@@ -873,9 +890,9 @@ def large_swing_period(length: float, amplitude: float, g: float = G_DEFAULT) ->
     float
         Period :math:`T` (s).
     """
-    ell = _positive("length", length)
-    g = _positive("g", g)
-    amp = _finite("amplitude", amplitude)
+    ell = check_positive(length, "length")
+    g = check_positive(g, "g")
+    amp = check_finite(amplitude, "amplitude")
     if not (0.0 <= amp < math.pi):
         raise ValueError(f"amplitude must be in [0, pi) rad, got {amplitude!r}")
     k = math.sin(0.5 * amp)
@@ -915,9 +932,9 @@ def pendulum_energy(
     float or numpy.ndarray
         Energy (J), broadcast over ``theta`` and ``theta_dot``.
     """
-    ell = _positive("length", length)
-    m = _positive("mass", mass)
-    g = _positive("g", g)
+    ell = check_positive(length, "length")
+    m = check_positive(mass, "mass")
+    g = check_positive(g, "g")
     th = np.asarray(theta, dtype=float)
     thd = np.asarray(theta_dot, dtype=float)
     # 1 - cos(theta) = 2 sin^2(theta/2), without cancellation at small angles.
@@ -966,11 +983,9 @@ def double_pendulum_energy(
     float or numpy.ndarray
         Energy (J).
     """
-    l1 = _positive("cable_length", cable_length)
-    l2 = _positive("rigging_length", rigging_length)
-    m1 = _positive("hook_mass", hook_mass)
-    m2 = _positive("payload_mass", payload_mass)
-    g = _positive("g", g)
+    l1, l2, m1, m2, g = _double_pendulum_parameters(
+        cable_length, rigging_length, hook_mass, payload_mass, g
+    )
     th1 = np.asarray(theta1, dtype=float)
     th2 = np.asarray(theta2, dtype=float)
     w1 = np.asarray(theta1_dot, dtype=float)
@@ -994,44 +1009,9 @@ def double_pendulum_energy(
 # angles counter-clockwise from +x. Written independently of the pymunk tower
 # model; every equation is derived in the docstrings below.
 
-#: A prescribed coordinate ``t -> (q, q_dot, q_ddot)``: (m, m/s, m/s^2) for a
-#: position or radius, (rad, rad/s, rad/s^2) for an angle.
-MotionProfile = Callable[[float], tuple[float, float, float]]
-
 #: Horizontal suspension-point kinematics ``t -> (S, S_dot, S_ddot)``, each a
 #: numpy array of shape (2,) in (m, m/s, m/s^2), as built by :func:`tower_suspension`.
 SuspensionProfile = Callable[[float], tuple[np.ndarray, np.ndarray, np.ndarray]]
-
-
-def _motion_profile(
-    name: str, profile: MotionProfile | float, *, positive: bool = False
-) -> MotionProfile:
-    """Normalize a coordinate to a checked callable ``t -> (q, q_dot, q_ddot)``.
-
-    A number is a constant coordinate (finite; ``> 0`` with ``positive``). A
-    callable is wrapped so that every value it returns is checked.
-    """
-    if callable(profile):
-        func = profile
-
-        def checked(t: float) -> tuple[float, float, float]:
-            try:
-                q, q_dot, q_ddot = (float(v) for v in func(t))
-            except (TypeError, ValueError) as exc:
-                raise ValueError(
-                    f"{name} callable must return (q, q_dot, q_ddot) as three numbers"
-                ) from exc
-            if not (math.isfinite(q) and math.isfinite(q_dot) and math.isfinite(q_ddot)):
-                raise ValueError(f"{name} profile is not finite at t = {t!r} s")
-            if positive and q <= 0.0:
-                raise ValueError(f"{name} must stay positive, got {q!r} at t = {t!r} s")
-            return q, q_dot, q_ddot
-
-        return checked
-    if isinstance(profile, bool):  # a bool is not a coordinate
-        raise ValueError(f"{name} must be a number or a callable, got {profile!r}")
-    q0 = _positive(name, profile) if positive else _finite(name, profile)
-    return lambda t: (q0, 0.0, 0.0)
 
 
 def tower_suspension(
@@ -1230,10 +1210,7 @@ def simulate_spherical_pendulum(
     slew: MotionProfile | float | None = None,
     damping_ratio: float = 0.0,
     g: float = G_DEFAULT,
-    breakpoints: Sequence[float] = (),
-    t_eval: npt.ArrayLike | None = None,
-    rtol: float = 1e-10,
-    atol: float = 1e-12,
+    **integration: Unpack[IntegrationArgs],
 ) -> SphericalPendulumSolution:
     r"""Integrate the exact 3-D pendulum under a moving suspension point, with a hoist.
 
@@ -1372,18 +1349,15 @@ def simulate_spherical_pendulum(
     >>> bool(abs(sol.z[0] + (1.0 - 0.1**2) ** 0.5) < 1e-15)
     True
     """
-    t0, t1 = _time_span(t_span)
-    length, _ = _length_profile(cable_length)
-    zeta = _damping_ratio(damping_ratio)
-    g = _positive("g", g)
+    t0, t1 = check_time_span(t_span)
+    length = _motion_profile("cable_length", cable_length, positive=True)
+    zeta = check_zeta(damping_ratio, "damping_ratio")
+    g = check_positive(g, "g")
     accel = _suspension_acceleration(suspension)
     psi_profile = None if slew is None else _motion_profile("slew", slew)
-    edges = _breakpoints(breakpoints, t0, t1)
-    te = _output_times(t_eval, t0, t1)
-    for lo, hi in itertools.pairwise(edges):
-        length(_clamp(float(lo), float(lo), float(hi)))
-        length(_clamp(float(hi), float(lo), float(hi)))
-    l_start = length(_clamp(t0, float(edges[0]), float(edges[1])))[0]
+    run = _integration(t0, t1, **integration)
+    run.check_on_edges(length)
+    l_start = length(_clamp(t0, float(run.edges[0]), float(run.edges[1])))[0]
     s0 = _relative_state0(state0, l_start)
 
     def rhs(t: float, s: np.ndarray, lo: float, hi: float) -> np.ndarray:
@@ -1407,12 +1381,10 @@ def simulate_spherical_pendulum(
         ddy = -ay - tension * y / ell - c * py
         return np.array([vx, vy, ddx, ddy])
 
-    traj = _integrate(rhs, s0, edges, te, rtol, atol)
+    traj = run.solve(rhs, s0)
 
-    n = traj.t.size
-    inputs = np.empty((7, n))  # l, l_dot, l_ddot, ax, ay, psi, psi_dot
-    for i in range(n):
-        tc = _clamp(float(traj.t[i]), float(traj.seg_lo[i]), float(traj.seg_hi[i]))
+    inputs = np.empty((7, traj.t.size))  # l, l_dot, l_ddot, ax, ay, psi, psi_dot
+    for i, tc in enumerate(traj.input_times()):
         ell, l_dot, l_ddot = length(tc)
         ax, ay = accel(tc)
         psi, psi_dot = psi_profile(tc)[:2] if psi_profile is not None else (0.0, 0.0)

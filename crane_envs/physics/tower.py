@@ -39,7 +39,8 @@ neglects is the cable's mass, stretch and sag, the payload's size and
 rotation, aerodynamic forces, and any motion of the suspension point's height
 (the jib is rigid and level). The numerical error is measured against the
 independent 3-D reference (:func:`crane_envs.physics.reference.simulate_spherical_pendulum`)
-in ``tests/test_tower_physics.py`` and by ``python -m crane_envs.physics.validate``.
+in ``tests/crane_envs/physics/test_tower_physics.py`` and by
+``python -m crane_envs.physics.validate``.
 
 Integration
 -----------
@@ -55,6 +56,11 @@ impulse along the cable that keeps its radial rate equal to the hoist's. Swing d
 velocity relative to the suspension point across the cable (exactly
 :math:`\zeta` for the linearized swing).
 
+One implementation: :class:`TowerCraneBatch` is the model, ``n`` cranes in
+one Chipmunk space stepped by one compiled kernel per control step
+(:func:`step_towers`); the native vector env steps a batch of ``num_envs``
+cranes, the single env (and :class:`TowerCraneModel`) a batch of one.
+
 Swing is reported in the jib frame: the radial angle
 :math:`\operatorname{atan2}(d\cdot e_r, -d_z)` and the tangential angle
 :math:`\operatorname{atan2}(d\cdot e_t, -d_z)`, with their rates seen from the
@@ -66,48 +72,51 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import ClassVar
 
 import numpy as np
 import pymunk
-from pymunk._chipmunk import lib as _cp
+from numpy.typing import NDArray
 
-from crane_envs.modal import ModalModel
-from crane_envs.physics import jit
-from crane_envs.physics.checks import (
+from crane_envs.checks import (
     LENGTH_RANGE,
-    MASS_RANGE,
     MAX_POSITION,
     MAX_RATE,
-    PHYSICS_DT_RANGE,
     interval,
     real,
     real_sequence,
 )
-from crane_envs.physics.chipmunk import RawSpace
-from crane_envs.physics.drives import Drive, DriveBatch, DriveSpec, all_still
-from crane_envs.physics.fastnp import all_true, count_nonzero
-from crane_envs.physics.planar import GRAVITY, atan2_array
+from crane_envs.metrics import swing_amplitude_scalar
+from crane_envs.modal import ModalModel
+from crane_envs.physics.chipmunk import RawSpace, space_step
+from crane_envs.physics.crane import CraneBatch, CraneConfig, OneCrane
+from crane_envs.physics.drives import COMMAND, PENDING_JUMP, POSITION, VELOCITY, DriveSpec, profile
+from crane_envs.physics.jit import jit
 
-__all__ = ["TowerCraneBatch", "TowerCraneConfig", "TowerCraneModel"]
+__all__ = [
+    "INPUTS",
+    "MAX_SWING",
+    "N_OBSERVED",
+    "TowerCraneBatch",
+    "TowerCraneConfig",
+    "TowerCraneModel",
+    "observe_towers",
+    "step_towers",
+]
 
 INPUTS = ("base_x", "base_y", "slew", "trolley", "hoist")
 """The tower crane's actuators, in input order."""
-
-_get_position = _cp.cpBodyGetPosition
-_get_velocity = _cp.cpBodyGetVelocity
-_set_velocity = _cp.cpBodySetVelocity
-_set_force = _cp.cpBodySetForce
-_space_step = _cp.cpSpaceStep
 
 MAX_SWING = math.radians(85.0)
 """Largest swing angle from the vertical the model integrates (rad)."""
 _SIN_MAX = math.sin(MAX_SWING)
 _COS_MAX = math.cos(MAX_SWING)
 
+FloatArray = NDArray[np.float64]
+
 
 @dataclass(frozen=True)
-class TowerCraneConfig:
+class TowerCraneConfig(CraneConfig):
     """Physical configuration of the mobile tower crane.
 
     Parameters
@@ -139,8 +148,6 @@ class TowerCraneConfig:
     """
 
     cable_length: float = 1.245
-    payload_mass: float = 1.0
-    damping_ratio: float = 0.0
     trolley_radius: float = 0.8
     slew_angle: float = 0.0
     physics_dt: float = 0.02
@@ -151,70 +158,53 @@ class TowerCraneConfig:
     radius_limits: tuple[float, float] = (0.2, 1.5)
     cable_length_limits: tuple[float, float] = (0.3, 2.5)
     workspace: tuple[float, float] = (-3.0, 3.0)
-    gravity: float = GRAVITY
 
-    def __post_init__(self) -> None:
-        """Check every parameter (errors name the argument); store floats.
+    DRIVES: ClassVar[tuple[str, ...]] = ("base", "slew", "trolley", "hoist")
 
-        Lengths lie in :data:`~crane_envs.physics.checks.LENGTH_RANGE`, the
-        mass in :data:`~crane_envs.physics.checks.MASS_RANGE`, ``physics_dt``
-        in :data:`~crane_envs.physics.checks.PHYSICS_DT_RANGE` and the
-        workspace within ``±``:data:`~crane_envs.physics.checks.MAX_POSITION`.
+    def _checked_fields(self) -> dict[str, object]:
+        """Check the trolley, the jib's start and the workspace; return their values.
+
+        The trolley's radius within ``radius_limits`` (lengths), the
+        workspace within ``±``:data:`~crane_envs.checks.MAX_POSITION` and
+        ``cable_length`` within ``cable_length_limits``.
         """
-        values: dict[str, object] = {
-            "cable_length": real("cable_length", self.cable_length, *LENGTH_RANGE, unit="m"),
-            "payload_mass": real("payload_mass", self.payload_mass, *MASS_RANGE, unit="kg"),
-            "damping_ratio": real("damping_ratio", self.damping_ratio, 0.0, 1.0, high_open=True),
-            "trolley_radius": real("trolley_radius", self.trolley_radius, *LENGTH_RANGE, unit="m"),
-            "slew_angle": real("slew_angle", self.slew_angle, unit="rad"),
-            "physics_dt": real("physics_dt", self.physics_dt, *PHYSICS_DT_RANGE, unit="s"),
-            "gravity": real("gravity", self.gravity, 0.0, 1e3, low_open=True, unit="m/s^2"),
-            "radius_limits": interval(
-                "radius_limits", self.radius_limits, 0.0, LENGTH_RANGE[1], strict=True, unit="m"
-            ),
-            "cable_length_limits": interval(
-                "cable_length_limits",
-                self.cable_length_limits,
-                *LENGTH_RANGE,
-                strict=True,
-                unit="m",
-            ),
-            "workspace": interval(
-                "workspace", self.workspace, -MAX_POSITION, MAX_POSITION, strict=True, unit="m"
-            ),
-        }
-        for name, value in values.items():
-            object.__setattr__(self, name, value)
-        if not self.radius_limits[0] <= self.trolley_radius <= self.radius_limits[1]:
+        radius = real("trolley_radius", self.trolley_radius, *LENGTH_RANGE, unit="m")
+        rlo, rhi = interval(
+            "radius_limits", self.radius_limits, 0.0, LENGTH_RANGE[1], strict=True, unit="m"
+        )
+        if not rlo <= radius <= rhi:
             raise ValueError(
-                f"trolley_radius {self.trolley_radius!r} must lie within radius_limits "
-                f"{self.radius_limits!r}"
+                f"trolley_radius {radius!r} must lie within radius_limits {(rlo, rhi)!r}"
             )
-        if not self.cable_length_limits[0] <= self.cable_length <= self.cable_length_limits[1]:
+        lo, hi = self.cable_length_limits
+        if not lo <= self.cable_length <= hi:
             raise ValueError(
                 f"cable_length {self.cable_length!r} must lie within cable_length_limits "
                 f"{self.cable_length_limits!r}"
             )
-        for name in ("base", "slew", "trolley", "hoist"):
-            if not isinstance(getattr(self, name), DriveSpec):
-                raise TypeError(f"{name} must be a DriveSpec, got {getattr(self, name)!r}")
+        return {
+            "trolley_radius": radius,
+            "slew_angle": real("slew_angle", self.slew_angle, unit="rad"),
+            "radius_limits": (rlo, rhi),
+            "workspace": interval(
+                "workspace", self.workspace, -MAX_POSITION, MAX_POSITION, strict=True, unit="m"
+            ),
+        }
 
 
-# The model's formulas, written once over plain arithmetic (with ``sqrt``,
-# ``maximum`` and ``atan2`` passed in) so that the single model (floats,
-# ``math``) and the batch of a vector env (numpy arrays over the cranes) give
-# the same result, bit for bit.
+# ------------------------------------------------------------------ formulas
+@jit
 def suspension_kinematics(
-    bx: Any, by: Any, bvx: Any, bvy: Any, ps: Any, pw: Any, r: Any, rd: Any, ln: Any, lr: Any,
-    acc_in: tuple[Any, ...], c: Any, s: Any,
-) -> tuple[Any, ...]:  # fmt: skip
+    bx: float, by: float, bvx: float, bvy: float, pw: float, r: float, rd: float,
+    ln: float, lr: float, a_bx: float, a_by: float, a_ps: float, a_r: float, a_l: float,
+    c: float, s: float,
+) -> tuple[float, float, float, float, float, float, float, float, float]:  # fmt: skip
     """Suspension point position, velocity and acceleration, and the hoist state.
 
     Returns ``(sx, sy, svx, svy, sax, say, l, l_dot, l_ddot)`` (m, m/s, m/s^2)
-    from the drive coordinates, their rates, their accelerations ``acc_in``
-    and ``c, s`` the cosine and sine of the slew angle ``ps``.
+    from the drive coordinates, their rates, their accelerations and ``c, s``
+    the cosine and sine of the slew angle.
     """
-    a_bx, a_by, a_ps, a_r, a_l = acc_in
     r_pw = r * pw
     radial = a_r - r_pw * pw
     tangential = 2.0 * rd * pw + r * a_ps
@@ -231,55 +221,74 @@ def suspension_kinematics(
     )
 
 
+@jit
+def beyond_reach(rho2: float, ln: float) -> bool:
+    """Whether a payload offset ``rho2 = dx^2 + dy^2`` (m^2) leaves the reach of cable ``ln``.
+
+    The model's reach ends where the swing reaches :data:`MAX_SWING`.
+    """
+    return rho2 >= (ln * _SIN_MAX) ** 2
+
+
+@jit
 def tension_acceleration(
-    dx: Any, dy: Any, wx: Any, wy: Any, rho2: Any, kin: tuple[Any, ...], zeta: float, g: float,
-    sqrt: Any,
-) -> tuple[Any, Any]:  # fmt: skip
+    px: float, py: float, vx: float, vy: float,
+    kin: tuple[float, float, float, float, float, float, float, float, float],
+    zeta: float, g: float,
+) -> tuple[bool, float, float]:  # fmt: skip
     """Payload's horizontal acceleration (m/s^2) under the exact cable tension (and damping).
 
-    ``(dx, dy)`` and ``(wx, wy)`` are the payload's offset from the suspension
-    point and relative velocity, ``rho2 = dx^2 + dy^2`` (within the cable's
-    reach), ``kin`` :func:`suspension_kinematics`' result.
+    ``(px, py)`` and ``(vx, vy)`` are the payload's position and velocity,
+    ``kin`` :func:`suspension_kinematics`' result. Returns ``(ok, ax, ay)``,
+    ``ok`` False (and zeros) once the swing reaches :data:`MAX_SWING`.
     """
-    _, _, _, _, sax, say, ln, lr, la = kin
-    dz = -sqrt(ln * ln - rho2)
+    sx, sy, svx, svy, sax, say, ln, lr, la = kin
+    dx, dy, wx, wy = px - sx, py - sy, vx - svx, vy - svy
+    rho2 = dx * dx + dy * dy
+    if beyond_reach(rho2, ln):
+        return False, 0.0, 0.0
+    dz = -math.sqrt(ln * ln - rho2)
     dzd = (ln * lr - (dx * wx + dy * wy)) / dz
     tm = (-g * dz - (dx * sax + dy * say) + wx * wx + wy * wy + dzd * dzd - ln * la - lr * lr) / ln
     neg_tm = -tm
     ax = neg_tm * dx / ln
     ay = neg_tm * dy / ln
     if zeta > 0.0:
-        cd = 2.0 * zeta * sqrt(g / ln)
+        cd = 2.0 * zeta * math.sqrt(g / ln)
         ax = ax - cd * (wx - lr * dx / ln)
         ay = ay - cd * (wy - lr * dy / ln)
-    return ax, ay
+    return True, ax, ay
 
 
-def tension_change(dx: Any, dy: Any, d_acc: Any, c: Any, s: Any, r: Any, ln: Any) -> Any:
+@jit
+def tension_change(
+    dx: float, dy: float, d_bx: float, d_by: float, d_ps: float, d_r: float, d_l: float,
+    c: float, s: float, r: float, ln: float,
+) -> float:  # fmt: skip
     r"""Return the change of the tension per unit mass (m/s^2) as the drive accelerations change.
 
-    Same state, drive accelerations changed by ``d_acc`` (``INPUTS`` order):
+    Same state, drive accelerations changed by ``d_*`` (``INPUTS`` order):
     only the tension's :math:`-(d \cdot \ddot S + l \ddot l)` part changes.
     ``(dx, dy)`` is the payload's offset from the suspension point, ``c, s``
     the slew angle's cosine and sine, ``r`` the radius and ``ln`` the length.
     """
-    d_bx, d_by, d_ps, d_r, d_l = d_acc
     dsax = d_bx + d_r * c - r * d_ps * s
     dsay = d_by + d_r * s + r * d_ps * c
     return -(dx * dsax + dy * dsay + ln * d_l) / ln
 
 
+@jit
 def cable_impulse(
-    dx: Any, dy: Any, vx: Any, vy: Any, svx0: Any, svy0: Any, svx1: Any, svy1: Any,
-    ln: Any, lr0: Any, lr1: Any, sqrt: Any, maximum: Any,
-) -> tuple[Any, Any]:  # fmt: skip
+    dx: float, dy: float, vx: float, vy: float, svx0: float, svy0: float, svx1: float,
+    svy1: float, ln: float, lr0: float, lr1: float,
+) -> tuple[float, float]:  # fmt: skip
     """Payload velocity after the suspension point's velocity jumps from 0 to 1.
 
     The payload keeps its velocity except for an impulse along the cable
     that sets the cable's radial rate to the hoist's (``dx, dy``: offset
     from the suspension point, m).
     """
-    dz = -sqrt(maximum(ln * ln - dx * dx - dy * dy, 1e-300))
+    dz = -math.sqrt(max(ln * ln - dx * dx - dy * dy, 1e-300))
     # the payload's vertical velocity just before the jump (constraint with old rates)
     vz = (ln * lr0 - (dx * (vx - svx0) + dy * (vy - svy0))) / dz
     wx, wy = vx - svx1, vy - svy1
@@ -288,94 +297,421 @@ def cable_impulse(
     return vx + lam * ux, vy + lam * uy
 
 
-def advance_coordinate(q: Any, w: Any, a: Any, dt: Any) -> tuple[Any, Any]:
+@jit
+def advance_coordinate(q: float, w: float, a: float, dt: float) -> tuple[float, float]:
     """Drive coordinate and rate after a substep ``dt`` (s) at constant acceleration ``a``."""
     return q + (w + 0.5 * a * dt) * dt, w + a * dt
 
 
-def beyond_reach(rho2: Any, ln: Any) -> Any:
-    """Whether a payload offset ``rho2 = dx^2 + dy^2`` (m^2) leaves the reach of cable ``ln``.
+@jit
+def swing_angle_rate(a: float, a_dot: float, h: float, h_dot: float) -> tuple[float, float]:
+    """Swing angle ``atan2(a, h)`` (rad) of an offset ``a`` at depth ``h``, and its rate (rad/s)."""
+    return math.atan2(a, h), (a_dot * h - a * h_dot) / (a * a + h * h)
 
-    The model's reach ends where the swing reaches :data:`MAX_SWING`.
+
+# Rows of a TowerCraneBatch's ``observed`` table (one column per crane).
+RADIAL, TANGENTIAL, RADIAL_RATE, TANGENTIAL_RATE = 0, 1, 2, 3
+AMPLITUDE_RADIAL, AMPLITUDE_TANGENTIAL, COS_SLEW, SIN_SLEW = 4, 5, 6, 7
+SUSPENSION_X, SUSPENSION_Y = 8, 9
+DX, DY, DZ, WX, WY, DZD = 10, 11, 12, 13, 14, 15
+N_OBSERVED = 16
+
+# Columns of the per-crane state a step carries to the next (first-same-as-last).
+_HAS_END, _ACC = 0, 1  # 1..5: the last substep's drive accelerations
+_END = 6  # 6..14: its end kinematics
+_LAST_A = 15  # 15, 16: its end acceleration of the payload
+_N_FSAL = 17
+
+
+@jit
+def _observe_from_drives(rows: FloatArray, n: int, i: int, p: FloatArray, v: FloatArray,
+                         observed: FloatArray) -> None:  # fmt: skip
+    """Relative state of crane ``i`` from its drives and its payload (fresh, or out of reach).
+
+    Past the model's reach (the step that sets ``out_of_reach``, and after)
+    the cable is held at :data:`MAX_SWING` so the reported swing and its
+    rates stay finite.
     """
-    return rho2 >= (ln * _SIN_MAX) ** 2
+    psi, r = rows[2 * n + i, POSITION], rows[3 * n + i, POSITION]
+    w, rd = rows[2 * n + i, VELOCITY], rows[3 * n + i, VELOCITY]
+    c, s = math.cos(psi), math.sin(psi)
+    sx = rows[i, POSITION] + r * c
+    sy = rows[n + i, POSITION] + r * s
+    svx = rows[i, VELOCITY] + rd * c - r * w * s
+    svy = rows[n + i, VELOCITY] + rd * s + r * w * c
+    dx, dy, wx, wy = p[i, 0] - sx, p[i, 1] - sy, v[i, 0] - svx, v[i, 1] - svy
+    ln, lr = rows[4 * n + i, POSITION], rows[4 * n + i, VELOCITY]
+    rho2 = dx * dx + dy * dy
+    dz = -math.sqrt(max(ln * ln - rho2, (ln * _COS_MAX) ** 2))
+    dzd = (ln * lr - (dx * wx + dy * wy)) / dz
+    observed[SUSPENSION_X, i], observed[SUSPENSION_Y, i] = sx, sy
+    observed[DX, i], observed[DY, i], observed[DZ, i] = dx, dy, dz
+    observed[WX, i], observed[WY, i], observed[DZD, i] = wx, wy, dzd
 
 
-def relative_height(dx: Any, dy: Any, wx: Any, wy: Any, ln: Any, lr: Any, sqrt: Any) -> tuple:
-    """Height of the payload below the suspension point and its rate: ``(dz, dz_dot)``."""
-    dz = -sqrt(ln * ln - dx * dx - dy * dy)
-    return dz, (ln * lr - (dx * wx + dy * wy)) / dz
-
-
-def jib_components(relative: tuple[Any, ...], c: Any, s: Any, w: Any) -> tuple[Any, ...]:
-    """Return the payload's offset along and across the jib, their rates, and its depth.
-
-    ``relative`` is :meth:`TowerCraneModel.relative_state`'s result, ``c, s``
-    the cosine and sine of the slew angle and ``w`` its rate. Returns ``(a,
-    b, a_dot, b_dot, h, h_dot)``: the offset along the jib (``e_r``) and
-    across it (``e_t``, m), their rates in the jib's frame (m/s), and the
-    payload's depth below the suspension point and its rate.
-    """
-    dx, dy, dz, wx, wy, dzd = relative
+@jit
+def _observe_swing(rows: FloatArray, n: int, i: int, g: float, observed: FloatArray) -> None:
+    """Jib-frame swing angles and rates of crane ``i``, and their swing amplitudes."""
+    psi, w = rows[2 * n + i, POSITION], rows[2 * n + i, VELOCITY]
+    c, s = math.cos(psi), math.sin(psi)
+    dx, dy, dz = observed[DX, i], observed[DY, i], observed[DZ, i]
+    wx, wy, dzd = observed[WX, i], observed[WY, i], observed[DZD, i]
     a = dx * c + dy * s  # d . e_r
     b = -dx * s + dy * c  # d . e_t
     ad = wx * c + wy * s + w * b
     bd = -wx * s + wy * c - w * a
-    return a, b, ad, bd, -dz, -dzd
+    h, hd = -dz, -dzd
+    radial, radial_rate = swing_angle_rate(a, ad, h, hd)
+    tangential, tangential_rate = swing_angle_rate(b, bd, h, hd)
+    ln = rows[4 * n + i, POSITION]
+    observed[RADIAL, i], observed[TANGENTIAL, i] = radial, tangential
+    observed[RADIAL_RATE, i], observed[TANGENTIAL_RATE, i] = radial_rate, tangential_rate
+    observed[AMPLITUDE_RADIAL, i] = swing_amplitude_scalar(radial, radial_rate, ln, g)
+    observed[AMPLITUDE_TANGENTIAL, i] = swing_amplitude_scalar(tangential, tangential_rate, ln, g)
+    observed[COS_SLEW, i], observed[SIN_SLEW, i] = c, s
 
 
-def swing_angle_rate(a: Any, a_dot: Any, h: Any, h_dot: Any, atan2: Any) -> tuple[Any, Any]:
-    """Swing angle ``atan2(a, h)`` (rad) of an offset ``a`` at depth ``h``, and its rate (rad/s)."""
-    return atan2(a, h), (a_dot * h - a * h_dot) / (a * a + h * h)
+@jit
+def observe_towers(rows: FloatArray, n: int, cranes: NDArray[np.int64], p: FloatArray,
+                   v: FloatArray, g: float, observed: FloatArray) -> None:  # fmt: skip
+    """Compute the observed figures of ``cranes`` from their drives and payloads (fresh ones)."""
+    for i in cranes:
+        _observe_from_drives(rows, n, i, p, v, observed)
+        _observe_swing(rows, n, i, g, observed)
 
 
-def jib_frame(
-    relative: tuple[Any, ...], c: Any, s: Any, w: Any, atan2: Any
-) -> tuple[Any, Any, Any, Any]:
-    """Radial and tangential swing angles (rad) and rates seen from the jib (rad/s).
+@jit
+def step_towers(
+    rows: FloatArray,
+    n: int,
+    n_substeps: int,
+    dt: float,
+    p: FloatArray,
+    v: FloatArray,
+    f: FloatArray,
+    space: int,
+    params: tuple[float, float, float],
+    out_of_reach: NDArray[np.bool_],
+    fsal: FloatArray,
+    scratch: FloatArray,
+    state: FloatArray,
+    observed: FloatArray,
+) -> None:
+    """Advance ``n`` tower cranes ``n_substeps`` substeps of ``dt`` s with their commands held.
 
-    The arguments as for :func:`jib_components`; returns ``(radial,
-    tangential, radial_rate, tangential_rate)``.
+    ``rows`` is the drives' table (input-major over ``INPUTS``: drive ``j``
+    of crane ``i`` is row ``j * n + i``); ``p``, ``v``, ``f`` (shape
+    ``(n, 2)``) are views of the payloads in Chipmunk's memory; ``space``
+    the ``cpSpace``'s address; ``params`` ``(zeta, g, payload_mass)``;
+    ``out_of_reach`` flags the cranes whose swing reached :data:`MAX_SWING`
+    (set here; they are no longer integrated); ``fsal`` (``(n, 17)``) the
+    state a step hands to the next; ``scratch`` (``(10, n, n_substeps)``)
+    and ``state`` (``(n, 16)``) work arrays; ``observed`` (``(16, n)``)
+    receives the figures of the module's rows ``RADIAL``, ...
+
+    Velocity Verlet per substep and crane (see the module notes); while the
+    drive accelerations hold and nothing jumps, the end of one substep is
+    the start of the next (first-same-as-last), and a change of the drive
+    accelerations alone corrects the last acceleration by the change of the
+    tension.
     """
-    a, b, ad, bd, h, hd = jib_components(relative, c, s, w)
-    radial, radial_rate = swing_angle_rate(a, ad, h, hd, atan2)
-    tangential, tangential_rate = swing_angle_rate(b, bd, h, hd, atan2)
-    return radial, tangential, radial_rate, tangential_rate
+    zeta, g, mass = params
+    # per crane: 0 live, 1 frozen at the start (out of reach), 2 frozen in this step
+    for i in range(n):
+        if out_of_reach[i]:
+            for j in range(5):
+                profile(rows, j * n + i, n_substeps, dt, scratch[2 * j, i], scratch[2 * j + 1, i])
+            state[i, 15] = 1.0
+            continue
+        state[i, 15] = 0.0
+        for j in range(5):
+            k = j * n + i
+            state[i, 2 * j] = rows[k, POSITION]
+            state[i, 2 * j + 1] = rows[k, VELOCITY]
+            # a still drive commanded to stay still needs no profile
+            if rows[k, VELOCITY] != 0.0 or rows[k, COMMAND] != 0.0 or rows[k, PENDING_JUMP] != 0.0:
+                profile(rows, k, n_substeps, dt, scratch[2 * j, i], scratch[2 * j + 1, i])
+            else:
+                for s_ in range(n_substeps):
+                    scratch[2 * j, i, s_] = 0.0
+                    scratch[2 * j + 1, i, s_] = 0.0
+    for sub in range(n_substeps):
+        for i in range(n):
+            if state[i, 15] != 0.0:
+                continue
+            bx, bvx, by, bvy = state[i, 0], state[i, 1], state[i, 2], state[i, 3]
+            ps, pw, r, rd = state[i, 4], state[i, 5], state[i, 6], state[i, 7]
+            ln, lr = state[i, 8], state[i, 9]
+            px, py, vx, vy = p[i, 0], p[i, 1], v[i, 0], v[i, 1]
+            c, s = math.cos(ps), math.sin(ps)
+            a_bx, a_by = scratch[1, i, sub], scratch[3, i, sub]
+            a_ps, a_r, a_l = scratch[5, i, sub], scratch[7, i, sub], scratch[9, i, sub]
+            j0, j1, j2 = scratch[0, i, sub], scratch[2, i, sub], scratch[4, i, sub]
+            j3, j4 = scratch[6, i, sub], scratch[8, i, sub]
+            jumped = j0 != 0.0 or j1 != 0.0 or j2 != 0.0 or j3 != 0.0 or j4 != 0.0
+            if jumped:
+                svx0 = bvx + rd * c - r * pw * s
+                svy0 = bvy + rd * s + r * pw * c
+                lr0 = lr
+                bvx += j0
+                bvy += j1
+                pw += j2
+                rd += j3
+                lr += j4
+                vx, vy = cable_impulse(
+                    px - (bx + r * c), py - (by + r * s), vx, vy, svx0, svy0,
+                    bvx + rd * c - r * pw * s, bvy + rd * s + r * pw * c, ln, lr0, lr,
+                )  # fmt: skip
+            ok = True
+            if jumped or fsal[i, _HAS_END] == 0.0:
+                kin = suspension_kinematics(
+                    bx, by, bvx, bvy, pw, r, rd, ln, lr, a_bx, a_by, a_ps, a_r, a_l, c, s
+                )
+                ok, a0x, a0y = tension_acceleration(px, py, vx, vy, kin, zeta, g)
+            elif (
+                a_bx != fsal[i, _ACC] or a_by != fsal[i, _ACC + 1] or a_ps != fsal[i, _ACC + 2]
+                or a_r != fsal[i, _ACC + 3] or a_l != fsal[i, _ACC + 4]
+            ):  # fmt: skip
+                # same state, new drive accelerations: only the tension's
+                # -(d . S'' + l l'') part changes, so correct the last acceleration
+                dx, dy = px - fsal[i, _END], py - fsal[i, _END + 1]
+                dtm = tension_change(
+                    dx, dy,
+                    a_bx - fsal[i, _ACC], a_by - fsal[i, _ACC + 1], a_ps - fsal[i, _ACC + 2],
+                    a_r - fsal[i, _ACC + 3], a_l - fsal[i, _ACC + 4], c, s, r, ln,
+                )  # fmt: skip
+                a0x = fsal[i, _LAST_A] - dtm * dx / ln
+                a0y = fsal[i, _LAST_A + 1] - dtm * dy / ln
+            else:
+                a0x, a0y = fsal[i, _LAST_A], fsal[i, _LAST_A + 1]
+            if not ok:
+                out_of_reach[i] = True
+                state[i, 15] = 2.0
+                continue
+            # advance the drives' coordinates to the end of the substep
+            bx, bvx = advance_coordinate(bx, bvx, a_bx, dt)
+            by, bvy = advance_coordinate(by, bvy, a_by, dt)
+            ps, pw = advance_coordinate(ps, pw, a_ps, dt)
+            r, rd = advance_coordinate(r, rd, a_r, dt)
+            ln, lr = advance_coordinate(ln, lr, a_l, dt)
+            c, s = math.cos(ps), math.sin(ps)
+            end = suspension_kinematics(
+                bx, by, bvx, bvy, pw, r, rd, ln, lr, a_bx, a_by, a_ps, a_r, a_l, c, s
+            )
+            for q in range(9):
+                fsal[i, _END + q] = end[q]
+            hx, hy = vx + 0.5 * a0x * dt, vy + 0.5 * a0y * dt
+            px, py = px + hx * dt, py + hy * dt
+            # the end acceleration at the predicted velocity (no corrector pass:
+            # python -m crane_envs.physics.validate measures the result)
+            ok, a1x, a1y = tension_acceleration(
+                px, py, hx + 0.5 * a0x * dt, hy + 0.5 * a0y * dt, end, zeta, g
+            )
+            state[i, 0], state[i, 1], state[i, 2], state[i, 3] = bx, bvx, by, bvy
+            state[i, 4], state[i, 5], state[i, 6], state[i, 7] = ps, pw, r, rd
+            state[i, 8], state[i, 9] = ln, lr
+            if not ok:
+                out_of_reach[i] = True
+                state[i, 15] = 2.0
+                continue
+            v[i, 0], v[i, 1] = hx, hy
+            f[i, 0], f[i, 1] = 0.5 * mass * a1x, 0.5 * mass * a1y
+            fsal[i, _ACC], fsal[i, _ACC + 1], fsal[i, _ACC + 2] = a_bx, a_by, a_ps
+            fsal[i, _ACC + 3], fsal[i, _ACC + 4] = a_r, a_l
+            fsal[i, _LAST_A], fsal[i, _LAST_A + 1] = a1x, a1y
+            fsal[i, _HAS_END] = 1.0
+        # the frozen payloads are no longer integrated: keep their state through the step
+        for i in range(n):
+            if state[i, 15] != 0.0:
+                state[i, 10], state[i, 11] = p[i, 0], p[i, 1]
+                state[i, 12], state[i, 13] = v[i, 0], v[i, 1]
+                f[i, 0], f[i, 1] = 0.0, 0.0
+        space_step(space, dt)
+        for i in range(n):
+            if state[i, 15] != 0.0:
+                p[i, 0], p[i, 1] = state[i, 10], state[i, 11]
+                v[i, 0], v[i, 1] = state[i, 12], state[i, 13]
+                f[i, 0], f[i, 1] = 0.0, 0.0
+    for i in range(n):
+        if state[i, 15] != 0.0:
+            _observe_from_drives(rows, n, i, p, v, observed)
+        else:
+            sx, sy, svx, svy = (
+                fsal[i, _END],
+                fsal[i, _END + 1],
+                fsal[i, _END + 2],
+                fsal[i, _END + 3],
+            )
+            ln, lr = fsal[i, _END + 6], fsal[i, _END + 7]
+            dx, dy, wx, wy = p[i, 0] - sx, p[i, 1] - sy, v[i, 0] - svx, v[i, 1] - svy
+            dz = -math.sqrt(ln * ln - dx * dx - dy * dy)
+            observed[SUSPENSION_X, i], observed[SUSPENSION_Y, i] = sx, sy
+            observed[DX, i], observed[DY, i], observed[DZ, i] = dx, dy, dz
+            observed[WX, i], observed[WY, i] = wx, wy
+            observed[DZD, i] = (ln * lr - (dx * wx + dy * wy)) / dz
+        _observe_swing(rows, n, i, g, observed)
 
 
-def _boundaries(drive: Drive, n: int, dt: float):
-    """Advance ``drive`` n substeps; return its state at each substep boundary.
+# ------------------------------------------------------------------ the model
+class TowerCraneBatch(CraneBatch[TowerCraneConfig]):
+    """``n`` tower cranes of one configuration in one Chipmunk space (see the module notes).
 
-    Returns positions ``q`` (n+1), velocities before (``v_left``, n+1) and
-    after (``v_right``, n) each boundary's jump, the acceleration of each
-    substep (n) and the jumps (n).
+    Each payload is a body of a :class:`~crane_envs.physics.chipmunk.RawSpace`
+    (no gravity: it acts through the tension); one compiled kernel per
+    control step (:func:`step_towers`) advances every crane's drives and
+    payload and computes the figures the envs observe, into
+    :attr:`observed` (rows ``RADIAL``, ``TANGENTIAL``, ..., one column per
+    crane). The native vector env steps a batch of ``num_envs`` cranes; the
+    single env, and :class:`TowerCraneModel`, a batch of one.
+
+    Parameters
+    ----------
+    config : TowerCraneConfig
+        Physical configuration (shared).
+    n : int
+        Number of cranes, >= 1.
     """
-    q0, v0 = drive.position, drive.velocity
-    if drive.is_still and drive.command == 0.0:
-        zeros = [0.0] * n
-        return [q0] * (n + 1), [0.0] * (n + 1), zeros, zeros, zeros
-    jumps, accels = drive.profile(n, dt)
-    q = [q0]
-    v_left = [v0]
-    v_right = []
-    for j, a in zip(jumps, accels, strict=True):
-        vr = v_left[-1] + j
-        v_right.append(vr)
-        q.append(q[-1] + (vr + 0.5 * a * dt) * dt)
-        v_left.append(vr + a * dt)
-    q[-1] = drive.position  # the drive's own position is authoritative (end stops)
-    return q, v_left, v_right, accels, jumps
+
+    input_names = INPUTS
+    SCRATCH_ROWS = 10
+
+    def __init__(self, config: TowerCraneConfig, n: int) -> None:
+        super().__init__(config, n)
+        cfg = config
+        limits = {
+            "base_x": (-math.inf, math.inf),
+            "base_y": (-math.inf, math.inf),
+            "slew": (-math.inf, math.inf),
+            "trolley": cfg.radius_limits,
+            "hoist": cfg.cable_length_limits,
+        }
+        specs = {"base_x": cfg.base, "base_y": cfg.base, "slew": cfg.slew}
+        specs.update(trolley=cfg.trolley, hoist=cfg.hoist)
+        self._set_drives(specs, limits)
+        m = cfg.payload_mass
+        moment = pymunk.moment_for_circle(m, 0.0, 0.05)
+        self.space = RawSpace(
+            [m] * self.n, [moment] * self.n, [], (0.0, 0.0), 10, np.zeros((self.n, 2))
+        )
+        self._params = (cfg.damping_ratio, cfg.gravity, m)
+        self.out_of_reach = np.zeros(self.n, dtype=bool)
+        """Whether each crane's swing reached :data:`MAX_SWING` (it is no longer integrated)."""
+        self._fsal = np.zeros((self.n, _N_FSAL))
+        self._state = np.zeros((self.n, 16))
+        self.observed = np.zeros((N_OBSERVED, self.n))
+        """The figures the envs observe, one column per crane (rows ``RADIAL``, ...)."""
+        self._place_all()
+
+    # ---------------------------------------------------------------- episode
+    def _place(
+        self, i: int, start: tuple[float, float] | None, swing: Sequence[float] | None
+    ) -> None:
+        """Place crane ``i`` (see :meth:`place`): its base at ``start`` (m).
+
+        ``swing`` is the payload's horizontal offset from the suspension point
+        and its relative velocity, ``(x, y, x_dot, y_dot)`` (m, m/s).
+        """
+        base_position = (0.0, 0.0) if start is None else start
+        cfg = self.config
+        state = [0.0] * 4 if swing is None else real_sequence("swing", swing, 4)
+        if any(abs(w) > MAX_RATE for w in state[2:]):
+            raise ValueError(f"swing velocities must lie within ±{MAX_RATE:g} m/s, got {swing!r}")
+        if math.hypot(state[0], state[1]) >= cfg.cable_length * math.sin(MAX_SWING):
+            raise ValueError(f"swing offset must be within the cable's reach, got {swing!r}")
+        self.drive_batch.place(
+            i,
+            [
+                base_position[0],
+                base_position[1],
+                cfg.slew_angle,
+                cfg.trolley_radius,
+                cfg.cable_length,
+            ],
+        )
+        psi, r = cfg.slew_angle, cfg.trolley_radius
+        sx = base_position[0] + r * math.cos(psi)
+        sy = base_position[1] + r * math.sin(psi)
+        sp = self.space
+        sp.set_positions(np.array([[sx + state[0], sy + state[1]]]), [i])
+        sp.velocity[i] = (state[2], state[3])
+        sp.force[i] = 0.0
+        self.out_of_reach[i] = False
+        self._fsal[i] = 0.0
+
+    def load(self, i: int, other: TowerCraneBatch, j: int = 0) -> None:
+        """Give crane ``i`` the state of crane ``j`` of ``other`` (a fresh, unstepped crane)."""
+        sp, osp = self.space, other.space
+        sp.set_positions(osp.position[j : j + 1], [i])
+        sp.velocity[i] = osp.velocity[j]
+        sp.force[i] = 0.0
+        self.drive_batch.copy_crane(i, other.drive_batch, j)
+        self.out_of_reach[i] = other.out_of_reach[j]
+        self._fsal[i] = other._fsal[j]
+        self.observed[:, i] = other.observed[:, j]
+
+    def _observe(self, cranes: NDArray[np.int64]) -> None:
+        sp = self.space
+        observe_towers(
+            self.drive_table.rows,
+            self.n,
+            cranes.astype(np.int64),
+            sp.position,
+            sp.velocity,
+            self.config.gravity,
+            self.observed,
+        )
+
+    # -------------------------------------------------------------- dynamics
+    def _step(self, n_substeps: int, scratch: FloatArray) -> None:
+        sp = self.space
+        step_towers(
+            self.drive_table.rows,
+            self.n,
+            n_substeps,
+            self.dt,
+            sp.position,
+            sp.velocity,
+            sp.force,
+            sp.address,
+            self._params,
+            self.out_of_reach,
+            self._fsal,
+            scratch,
+            self._state,
+            self.observed,
+        )
+
+    # ------------------------------------------------------------ modal model
+    def modal_model(self, i: int = 0) -> ModalModel:
+        r"""Return crane ``i``'s radial and tangential modes linearized about hanging, jib still.
+
+        Both swing at :math:`\sqrt{g/l}`. Gains (modal coordinate: the jib-frame
+        angle, rad) per unit acceleration of each input: radial
+        ``[-cos psi, -sin psi, 0, -1, 0] / l``, tangential
+        ``[sin psi, -cos psi, -r, 0, 0] / l`` (per m/s^2 for travel, per
+        rad/s^2 for slewing, so the slew gain is proportional to r).
+        """
+        cfg = self.config
+        ln = float(self.drives[4].position[i])
+        psi, r = float(self.drives[2].position[i]), float(self.drives[3].position[i])
+        c, s = math.cos(psi), math.sin(psi)
+        gains = np.array(
+            [[-c / ln, -s / ln, 0.0, -1.0 / ln, 0.0], [s / ln, -c / ln, -r / ln, 0.0, 0.0]]
+        )
+        w = math.sqrt(cfg.gravity / ln)
+        z = cfg.damping_ratio
+        return ModalModel([w, w], [z, z], gains, INPUTS, ("radial", "tangential"))
 
 
-class TowerCraneModel:
-    """A mobile tower crane built in a fresh pymunk :class:`~pymunk.Space`.
+class TowerCraneModel(OneCrane[TowerCraneConfig]):
+    """One tower crane: a :class:`TowerCraneBatch` of one, seen through floats.
 
     Parameters
     ----------
     config : TowerCraneConfig
         Physical configuration.
-    base_position : tuple of float
-        Initial base position (m).
+    start : tuple of float
+        Initial base position (m), default the origin.
     swing : sequence of float
         Initial horizontal offset of the payload from the suspension point and
         its relative velocity, ``(x, y, x_dot, y_dot)`` (m, m/s); default at
@@ -383,66 +719,22 @@ class TowerCraneModel:
 
     Notes
     -----
-    Build a new model for every episode. Inputs are ``INPUTS`` in order.
+    Build a new model for every episode. Inputs are ``INPUTS`` in order. If
+    the swing reaches :data:`MAX_SWING` the payload stops being integrated
+    and :attr:`out_of_reach` is set (the env terminates).
     """
 
-    input_names = INPUTS
+    batch_class = TowerCraneBatch
 
-    def __init__(
-        self,
-        config: TowerCraneConfig,
-        base_position: tuple[float, float] = (0.0, 0.0),
-        swing: Sequence[float] | None = None,
-    ) -> None:
-        cfg = config
-        self.config = cfg
-        self.dt = cfg.physics_dt
-        self.time = 0.0
-        self._g = cfg.gravity
-        w = cfg.workspace
-        self.drives = {
-            "base_x": Drive(cfg.base, base_position[0], -math.inf, math.inf),
-            "base_y": Drive(cfg.base, base_position[1], -math.inf, math.inf),
-            "slew": Drive(cfg.slew, cfg.slew_angle),
-            "trolley": Drive(cfg.trolley, cfg.trolley_radius, *cfg.radius_limits),
-            "hoist": Drive(cfg.hoist, cfg.cable_length, *cfg.cable_length_limits),
-        }
-        self._drive_list = [self.drives[n] for n in INPUTS]
-        self._workspace = w
-        # the relative state and suspension point, cached from the end of a step
-        self._relative: tuple[float, ...] | None = None
-        self._suspension: tuple[float, float] | None = None
-        state = [0.0] * 4 if swing is None else real_sequence("swing", swing, 4)
-        if any(abs(v) > MAX_RATE for v in state[2:]):
-            raise ValueError(f"swing velocities must lie within ±{MAX_RATE:g} m/s, got {swing!r}")
-        if math.hypot(state[0], state[1]) >= cfg.cable_length * math.sin(MAX_SWING):
-            raise ValueError(f"swing offset must be within the cable's reach, got {swing!r}")
-        self.space = pymunk.Space()
-        self.space.gravity = (0.0, 0.0)  # gravity acts along z, through the tension
-        m = cfg.payload_mass
-        self.payload_body = pymunk.Body(m, pymunk.moment_for_circle(m, 0.0, 0.05))
-        sx, sy = self.suspension()
-        self.payload_body.position = (sx + state[0], sy + state[1])
-        self.payload_body.velocity = (state[2], state[3])
-        self.space.add(self.payload_body)
-        self._ptr = self.payload_body._body
-        self.out_of_reach = False
-        self._fsal: tuple = (None, None, None)
-
-        self._frame: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
-
-    def __getstate__(self) -> dict:
-        """Pickle support: the cffi handle is rebuilt from the pymunk body."""
-        state = self.__dict__.copy()
-        del state["_ptr"]
-        return state
-
-    def __setstate__(self, state: dict) -> None:
-        """Restore a pickled model."""
-        self.__dict__.update(state)
-        self._ptr = self.payload_body._body
+    def _get(self, row: int) -> float:
+        return float(self.batch.observed[row, 0])
 
     # ------------------------------------------------------------------ state
+    @property
+    def out_of_reach(self) -> bool:
+        """Whether the swing reached :data:`MAX_SWING` (the payload is no longer integrated)."""
+        return bool(self.batch.out_of_reach[0])
+
     @property
     def slew_angle(self) -> float:
         """Jib angle from +x (rad)."""
@@ -465,14 +757,10 @@ class TowerCraneModel:
 
     def suspension(self) -> tuple[float, float]:
         """Horizontal position of the suspension point (m)."""
-        if self._relative is not None and self._suspension is not None:
-            return self._suspension
-        d = self.drives
-        psi, r = d["slew"].position, d["trolley"].position
-        return d["base_x"].position + r * math.cos(psi), d["base_y"].position + r * math.sin(psi)
+        return self._get(SUSPENSION_X), self._get(SUSPENSION_Y)
 
     def suspension_velocity(self) -> tuple[float, float]:
-        """Horizontal velocity of the suspension point (m/s)."""
+        """Horizontal velocity of the suspension point (m/s), from the drives."""
         d = self.drives
         psi, r = d["slew"].position, d["trolley"].position
         w, rd = d["slew"].velocity, d["trolley"].velocity
@@ -486,32 +774,23 @@ class TowerCraneModel:
         """Payload offset from the suspension point and its rates, 3-D.
 
         Returns ``(dx, dy, dz, dx_dot, dy_dot, dz_dot)`` in m and m/s
-        (``dz < 0``: below the suspension point). Cached until the next step.
+        (``dz < 0``: below the suspension point).
         """
-        if self._relative is not None:
-            return self._relative  # type: ignore[return-value]
-        p, v = _get_position(self._ptr), _get_velocity(self._ptr)
-        sx, sy = self.suspension()
-        svx, svy = self.suspension_velocity()
-        dx, dy, wx, wy = p.x - sx, p.y - sy, v.x - svx, v.y - svy
-        hoist = self.drives["hoist"]
-        ln, lr = hoist.position, hoist.velocity
-        rho2 = dx * dx + dy * dy
-        # within the model's reach (rho < l sin MAX_SWING) the first term is the larger;
-        # past it (the step that sets out_of_reach, and after) the cable is held at
-        # MAX_SWING so the reported swing and its rates stay finite
-        dz = -math.sqrt(max(ln * ln - rho2, (ln * _COS_MAX) ** 2))
-        dzd = (ln * lr - (dx * wx + dy * wy)) / dz
-        self._relative = (dx, dy, dz, wx, wy, dzd)
-        return self._relative
+        g = self._get
+        return g(DX), g(DY), g(DZ), g(WX), g(WY), g(DZD)
 
     def jib_frame_swing(self) -> tuple[float, float, float, float]:
         """Radial and tangential swing angles (rad) and their rates seen from the jib (rad/s)."""
-        slew = self.drives["slew"]
-        psi = slew.position
-        return jib_frame(
-            self.relative_state(), math.cos(psi), math.sin(psi), slew.velocity, math.atan2
-        )
+        g = self._get
+        return g(RADIAL), g(TANGENTIAL), g(RADIAL_RATE), g(TANGENTIAL_RATE)
+
+    def swing_amplitudes(self) -> tuple[float, float]:
+        """Energy-equivalent radial and tangential swing amplitudes (rad)."""
+        return self._get(AMPLITUDE_RADIAL), self._get(AMPLITUDE_TANGENTIAL)
+
+    def slew_cos_sin(self) -> tuple[float, float]:
+        """Cosine and sine of the slew angle."""
+        return self._get(COS_SLEW), self._get(SIN_SLEW)
 
     def swing_angle(self) -> float:
         """Angle between the cable and the vertical (rad)."""
@@ -527,619 +806,13 @@ class TowerCraneModel:
         ln, lr = self.cable_length, self.drives["hoist"].velocity
         vx, vy, vz = wx - lr * dx / ln, wy - lr * dy / ln, dzd - lr * dz / ln
         m = self.config.payload_mass
-        return m * (0.5 * (vx * vx + vy * vy + vz * vz) + self._g * (ln + dz))
+        return m * (0.5 * (vx * vx + vy * vy + vz * vz) + self.config.gravity * (ln + dz))
 
     def payload_position(self) -> tuple[float, float]:
         """Absolute horizontal payload position (m)."""
-        p = _get_position(self._ptr)
-        return float(p.x), float(p.y)
+        p = self.batch.space.position
+        return float(p[0, 0]), float(p[0, 1])
 
-    # -------------------------------------------------------------- dynamics
-    def set_commands(self, commands: Sequence[float]) -> None:
-        """Velocity commands in ``INPUTS`` order (m/s, m/s, rad/s, m/s, m/s), clipped to speed."""
-        if len(commands) != 5:
-            raise ValueError(f"commands must hold 5 values, got {len(commands)}")
-        for drive, cmd in zip(self._drive_list, commands, strict=True):
-            vmax = drive.spec.max_speed
-            drive.command = vmax if cmd > vmax else (-vmax if cmd < -vmax else float(cmd))
-
-    def step(self, n_substeps: int) -> None:
-        """Advance ``n_substeps`` physics substeps with the commands held.
-
-        If the swing reaches :data:`MAX_SWING` the payload stops being
-        integrated and :attr:`out_of_reach` is set (the env terminates).
-        """
-        dt = self.dt
-        n = n_substeps
-        if self.out_of_reach:
-            for dr in self._drive_list:
-                dr.profile(n, dt)
-            self._relative = self._suspension = None
-            self.time += n * dt
-            return
-        cos, sin = math.cos, math.sin
-        # drive states at the start, then their (jump, acceleration) per substep
-        d0, d1, d2, d3, d4 = self._drive_list
-        bx, bvx, by, bvy = d0.position, d0.velocity, d1.position, d1.velocity
-        ps, pw, r, rd, ln, lr = (
-            d2.position,
-            d2.velocity,
-            d3.position,
-            d3.velocity,
-            d4.position,
-            d4.velocity,
-        )
-        # a still drive commanded to stay still needs no profile (most of them, often)
-        zeros = [0.0] * n
-        jbx = abx = jby = aby = jps = aps = jr = ar = jl = al = zeros
-        if d0.velocity != 0.0 or d0.command != 0.0 or d0._pending_jump != 0.0:
-            jbx, abx = d0.profile(n, dt)
-        if d1.velocity != 0.0 or d1.command != 0.0 or d1._pending_jump != 0.0:
-            jby, aby = d1.profile(n, dt)
-        if d2.velocity != 0.0 or d2.command != 0.0 or d2._pending_jump != 0.0:
-            jps, aps = d2.profile(n, dt)
-        if d3.velocity != 0.0 or d3.command != 0.0 or d3._pending_jump != 0.0:
-            jr, ar = d3.profile(n, dt)
-        if d4.velocity != 0.0 or d4.command != 0.0 or d4._pending_jump != 0.0:
-            jl, al = d4.profile(n, dt)
-        zeta = self.config.damping_ratio
-        m = self.config.payload_mass
-        ptr = self._ptr
-        space_ptr = self.space._space
-        accel = self._accel
-        kinematics = suspension_kinematics
-        p, v = _get_position(ptr), _get_velocity(ptr)
-        px, py, vx, vy = p.x, p.y, v.x, v.y
-        # first-same-as-last: while the accelerations hold and nothing jumps, the
-        # end of one substep is the start of the next
-        last_acc_in, end, last_a = self._fsal
-        c, s = cos(ps), sin(ps)
-        for i in range(n):
-            acc_in = (abx[i], aby[i], aps[i], ar[i], al[i])
-            j0, j1, j2, j3, j4 = jbx[i], jby[i], jps[i], jr[i], jl[i]
-            jumped = j0 != 0.0 or j1 != 0.0 or j2 != 0.0 or j3 != 0.0 or j4 != 0.0
-            if jumped:
-                svx0 = bvx + rd * c - r * pw * s
-                svy0 = bvy + rd * s + r * pw * c
-                lr0 = lr
-                bvx += j0
-                bvy += j1
-                pw += j2
-                rd += j3
-                lr += j4
-                vx, vy = cable_impulse(
-                    px - (bx + r * c),
-                    py - (by + r * s),
-                    vx,
-                    vy,
-                    svx0,
-                    svy0,
-                    bvx + rd * c - r * pw * s,
-                    bvy + rd * s + r * pw * c,
-                    ln,
-                    lr0,
-                    lr,
-                    math.sqrt,
-                    max,
-                )
-            if jumped or end is None:
-                kin = kinematics(bx, by, bvx, bvy, ps, pw, r, rd, ln, lr, acc_in, c, s)
-                a0 = accel(px, py, vx, vy, kin, zeta)
-            elif acc_in != last_acc_in:
-                # same state, new drive accelerations: only the tension's
-                # -(d . S'' + l l'') part changes, so correct the last acceleration
-                a_bx0, a_by0, a_ps0, a_r0, a_l0 = last_acc_in
-                d_acc = (
-                    abx[i] - a_bx0, aby[i] - a_by0, aps[i] - a_ps0, ar[i] - a_r0, al[i] - a_l0
-                )  # fmt: skip
-                dx, dy = px - end[0], py - end[1]
-                dtm = tension_change(dx, dy, d_acc, c, s, r, ln)
-                a0 = (last_a[0] - dtm * dx / ln, last_a[1] - dtm * dy / ln)
-            else:
-                a0 = last_a
-            if a0 is None:
-                self.out_of_reach = True
-                break
-            # advance the drives' coordinates to the end of the substep
-            a_bx, a_by, a_ps, a_r, a_l = acc_in
-            bx, bvx = advance_coordinate(bx, bvx, a_bx, dt)
-            by, bvy = advance_coordinate(by, bvy, a_by, dt)
-            ps, pw = advance_coordinate(ps, pw, a_ps, dt)
-            r, rd = advance_coordinate(r, rd, a_r, dt)
-            ln, lr = advance_coordinate(ln, lr, a_l, dt)
-            c, s = cos(ps), sin(ps)
-            end = kinematics(bx, by, bvx, bvy, ps, pw, r, rd, ln, lr, acc_in, c, s)
-            hx, hy = vx + 0.5 * a0[0] * dt, vy + 0.5 * a0[1] * dt
-            px, py = px + hx * dt, py + hy * dt
-            # the end acceleration at the predicted velocity (no corrector pass:
-            # python -m crane_envs.physics.validate measures the result)
-            a1 = accel(px, py, hx + 0.5 * a0[0] * dt, hy + 0.5 * a0[1] * dt, end, zeta)
-            if a1 is None:
-                self.out_of_reach = True
-                break
-            _set_velocity(ptr, (hx, hy))
-            _set_force(ptr, (0.5 * m * a1[0], 0.5 * m * a1[1]))
-            _space_step(space_ptr, dt)
-            p, v = _get_position(ptr), _get_velocity(ptr)  # pymunk's state is authoritative
-            px, py, vx, vy = p.x, p.y, v.x, v.y
-            last_acc_in, last_a = acc_in, a1
-        self._fsal = (last_acc_in, end, last_a)
-        self._relative = None
-        self._suspension = None
-        if not self.out_of_reach:
-            sx, sy, svx, svy, _, _, ln, lr, _ = end
-            dx, dy, wx, wy = px - sx, py - sy, vx - svx, vy - svy
-            dz, dzd = relative_height(dx, dy, wx, wy, ln, lr, math.sqrt)
-            self._relative = (dx, dy, dz, wx, wy, dzd)
-            self._suspension = (sx, sy)
-        self.time += n * dt
-
-    def _accel(self, px, py, vx, vy, kin, zeta):
-        """Payload's horizontal acceleration (m/s^2) under the exact cable tension.
-
-        Returns None once the swing reaches :data:`MAX_SWING`.
-        """
-        sx, sy, svx, svy, _, _, ln, _, _ = kin
-        dx, dy, wx, wy = px - sx, py - sy, vx - svx, vy - svy
-        rho2 = dx * dx + dy * dy
-        if beyond_reach(rho2, ln):
-            return None
-        return tension_acceleration(dx, dy, wx, wy, rho2, kin, zeta, self._g, math.sqrt)
-
-    # ------------------------------------------------------------ modal model
     def modal_model(self) -> ModalModel:
-        r"""Return the radial and tangential modes linearized about hanging, jib still.
-
-        Both swing at :math:`\sqrt{g/l}`. Gains (modal coordinate: the jib-frame
-        angle, rad) per unit acceleration of each input: radial
-        ``[-cos psi, -sin psi, 0, -1, 0] / l``, tangential
-        ``[sin psi, -cos psi, -r, 0, 0] / l`` (per m/s^2 for travel, per
-        rad/s^2 for slewing, so the slew gain is proportional to r).
-        """
-        cfg = self.config
-        ln = self.cable_length
-        psi, r = self.slew_angle, self.trolley_radius
-        c, s = math.cos(psi), math.sin(psi)
-        gains = np.array(
-            [[-c / ln, -s / ln, 0.0, -1.0 / ln, 0.0], [s / ln, -c / ln, -r / ln, 0.0, 0.0]]
-        )
-        w = math.sqrt(cfg.gravity / ln)
-        z = cfg.damping_ratio
-        return ModalModel([w, w], [z, z], gains, INPUTS, ("radial", "tangential"))
-
-
-def _smooth_loop(
-    q: Any, w: Any, acc: Any, pos: Any, vel: Any, last_acc: Any, end: Any, last_a: Any,
-    c0: Any, s0: Any, dt: float, g: float, zeta: float, sqrt: Any,
-    q1: Any, w1: Any, end1: Any, a1: Any, cs1: Any, h: Any, velocity: Any, force: Any,
-    half_m: float,
-) -> bool:  # fmt: skip
-    """:meth:`TowerCraneBatch._smooth_substep` crane by crane, over floats (numba compiles it).
-
-    The arrays as there (``end`` of shape (9, n)); writes the new drive
-    coordinates and rates ``q1``, ``w1`` (5, n), end kinematics ``end1``
-    (9, n), payload acceleration ``a1`` (2, n), slew cosine and sine ``cs1``
-    (2, n), the payload's half-step velocity ``h`` (2, n) and, once every
-    crane is within the cable's reach, the bodies' ``velocity`` (``h``) and
-    ``force`` (n, 2). Returns False, with no body written,
-    if a swing would leave the reach. The branch and formulas are those of
-    :meth:`TowerCraneModel.step`'s substep.
-    """
-    n = q.shape[1]
-    for i in range(n):
-        a0x, a0y = last_a[0, i], last_a[1, i]
-        changed = False
-        for k in range(5):
-            if acc[k, i] != last_acc[k, i]:
-                changed = True
-        if changed:
-            # same state, new drive accelerations: correct the last acceleration
-            ln = q[4, i]
-            dx, dy = pos[0, i] - end[0, i], pos[1, i] - end[1, i]
-            d_acc = (
-                acc[0, i] - last_acc[0, i], acc[1, i] - last_acc[1, i],
-                acc[2, i] - last_acc[2, i], acc[3, i] - last_acc[3, i],
-                acc[4, i] - last_acc[4, i],
-            )  # fmt: skip
-            dtm = tension_change(dx, dy, d_acc, c0[i], s0[i], q[3, i], ln)
-            a0x, a0y = a0x - dtm * dx / ln, a0y - dtm * dy / ln
-        for k in range(5):
-            q1[k, i], w1[k, i] = advance_coordinate(q[k, i], w[k, i], acc[k, i], dt)
-        ps = q1[2, i]
-        c, s = math.cos(ps), math.sin(ps)
-        acc_in = (acc[0, i], acc[1, i], acc[2, i], acc[3, i], acc[4, i])
-        kin = suspension_kinematics(
-            q1[0, i], q1[1, i], w1[0, i], w1[1, i], ps, w1[2, i], q1[3, i], w1[3, i],
-            q1[4, i], w1[4, i], acc_in, c, s,
-        )  # fmt: skip
-        half_x, half_y = 0.5 * a0x * dt, 0.5 * a0y * dt
-        hx, hy = vel[0, i] + half_x, vel[1, i] + half_y
-        px, py = pos[0, i] + hx * dt, pos[1, i] + hy * dt
-        sx, sy, svx, svy = kin[0], kin[1], kin[2], kin[3]
-        dx, dy, wx, wy = px - sx, py - sy, hx + half_x - svx, hy + half_y - svy
-        rho2 = dx * dx + dy * dy
-        if beyond_reach(rho2, kin[6]):
-            return False
-        ax, ay = tension_acceleration(dx, dy, wx, wy, rho2, kin, zeta, g, sqrt)
-        for k in range(9):
-            end1[k, i] = kin[k]
-        a1[0, i], a1[1, i] = ax, ay
-        cs1[0, i], cs1[1, i] = c, s
-        h[0, i], h[1, i] = hx, hy
-    for i in range(n):
-        velocity[i, 0], velocity[i, 1] = h[0, i], h[1, i]
-        force[i, 0], force[i, 1] = half_m * a1[0, i], half_m * a1[1, i]
-    return True
-
-
-_LOOP_FORMULAS = (
-    advance_coordinate,
-    beyond_reach,
-    suspension_kinematics,
-    tension_acceleration,
-    tension_change,
-)
-
-
-def _with_column(rows: tuple[np.ndarray, ...], i: int, values: Sequence[float]) -> tuple:
-    """Return copies of the arrays ``rows`` with element ``i`` of each set to ``values``."""
-    out = tuple(row.copy() for row in rows)
-    for row, value in zip(out, values, strict=True):
-        row[i] = value
-    return out
-
-
-class TowerCraneBatch:
-    """``n`` tower cranes of one configuration in one Chipmunk space: a vector env's physics.
-
-    Each payload is a body of a :class:`~crane_envs.physics.chipmunk.RawSpace`
-    (no shapes, no joints: nothing couples them); the velocity-Verlet
-    substep of :meth:`TowerCraneModel.step` runs over numpy arrays with this
-    module's shared formulas, taking for each crane the branch the single
-    model takes (a jump, a fresh start, new drive accelerations or none), so
-    crane ``i`` follows exactly the :class:`TowerCraneModel` it was loaded
-    from (:meth:`load`).
-
-    Parameters
-    ----------
-    config : TowerCraneConfig
-        Physical configuration (shared).
-    n : int
-        Number of cranes, >= 1.
-    """
-
-    def __init__(self, config: TowerCraneConfig, n: int) -> None:
-        cfg = config
-        self.config = cfg
-        self.n = int(n)
-        self.dt = cfg.physics_dt
-        self._g = cfg.gravity
-        self.drives = [
-            # (TowerCraneModel.step skips the profile of a still drive commanded still)
-            DriveBatch(cfg.base, n, skip_still=True),
-            DriveBatch(cfg.base, n, skip_still=True),
-            DriveBatch(cfg.slew, n, skip_still=True),
-            DriveBatch(cfg.trolley, n, *cfg.radius_limits, skip_still=True),
-            DriveBatch(cfg.hoist, n, *cfg.cable_length_limits, skip_still=True),
-        ]
-        m = cfg.payload_mass
-        moment = pymunk.moment_for_circle(m, 0.0, 0.05)
-        self.space = RawSpace([m] * n, [moment] * n, [], (0.0, 0.0), 10, np.zeros((n, 2)))
-        # each drive's top speed for every crane, shape (5, n) (no broadcasting per step)
-        self._max_speeds = np.array([np.full(n, d.spec.max_speed) for d in self.drives])
-        self._min_speeds = -self._max_speeds
-        self.out_of_reach = np.zeros(n, dtype=bool)
-        self._has_end = np.zeros(n, dtype=bool)
-        self._last_acc = np.zeros((5, n))
-        self._end: Any = np.zeros((9, n))
-        self._last_a: Any = np.zeros((2, n))
-        self._relative: tuple[np.ndarray, ...] = tuple(np.zeros(n) for _ in range(6))
-        self._suspension: tuple[np.ndarray, ...] = (np.zeros(n), np.zeros(n))
-        self._trig: tuple[np.ndarray, np.ndarray] | None = None
-
-    def load(self, i: int, model: TowerCraneModel) -> None:
-        """Give crane ``i`` the state of ``model`` (a freshly built crane, never stepped)."""
-        sp = self.space
-        p, v = model.payload_body.position, model.payload_body.velocity
-        sp.set_positions(np.array([[p.x, p.y]]), [i])
-        sp.velocity[i] = (v.x, v.y)
-        sp.force[i] = 0.0
-        for batch, drive in zip(self.drives, model._drive_list, strict=True):
-            batch.load(i, drive)
-        self.out_of_reach[i] = model.out_of_reach
-        self._has_end[i] = False
-        # (copies: the step's arrays may be its first-same-as-last state's too)
-        self._relative = _with_column(self._relative, i, model.relative_state())
-        self._suspension = _with_column(self._suspension, i, model.suspension())
-        self._trig = None
-
-    # ------------------------------------------------------------------ state
-    def relative_state(self) -> tuple[np.ndarray, ...]:
-        """Each payload's 3-D offset and rates: six arrays of shape (n,), as the single model's."""
-        return self._relative
-
-    def suspension(self) -> tuple[np.ndarray, ...]:
-        """Horizontal position of each suspension point (m): x and y, shape (n,) each."""
-        return self._suspension
-
-    def slew_cos_sin(self) -> tuple[np.ndarray, np.ndarray]:
-        """Cosine and sine of each jib's slew angle (computed once per step)."""
-        if self._trig is None:
-            psi = self.drives[2].position
-            self._trig = (np.cos(psi), np.sin(psi))
-        return self._trig
-
-    def jib_frame_swing(self) -> tuple[np.ndarray, np.ndarray]:
-        """Radial and tangential swing angles and their rates (as the single model's).
-
-        Returns ``(angles, rates)``, shape ``(2, n)`` each: radial first,
-        both swings of every crane through :func:`swing_angle_rate` at once.
-        """
-        c, s = self.slew_cos_sin()
-        a, b, ad, bd, h, hd = jib_components(self._relative, c, s, self.drives[2].velocity)
-        return swing_angle_rate(np.array([a, b]), np.array([ad, bd]), h, hd, atan2_array)
-
-    def drives_still(self) -> np.ndarray:
-        """Whether every drive of each crane is still."""
-        return all_still(self.drives)
-
-    def effort(self) -> list[np.ndarray]:
-        """Each drive's velocity variation so far, in input order."""
-        return [d.velocity_variation for d in self.drives]
-
-    # -------------------------------------------------------------- dynamics
-    def set_commands(self, commands: np.ndarray) -> None:
-        """Velocity commands, shape ``(5, n)`` in ``INPUTS`` order.
-
-        Clipped to each drive's ``max_speed`` as :meth:`DriveBatch.set_commands`
-        does, all five drives in one operation.
-        """
-        clipped = np.minimum(np.maximum(commands, self._min_speeds), self._max_speeds)
-        for drive, row in zip(self.drives, clipped, strict=True):
-            drive.command = row
-
-    def _accel(
-        self, px: Any, py: Any, vx: Any, vy: Any, kin: tuple[Any, ...]
-    ) -> tuple[Any, Any, np.ndarray]:
-        """:meth:`TowerCraneModel._accel` of every crane, and where the swing is out of reach."""
-        sx, sy, svx, svy, _, _, ln, _, _ = kin
-        dx, dy, wx, wy = px - sx, py - sy, vx - svx, vy - svy
-        rho2 = dx * dx + dy * dy
-        out = beyond_reach(rho2, ln)
-        if count_nonzero(out):
-            rho2 = np.where(out, 0.0, rho2)
-        ax, ay = tension_acceleration(
-            dx, dy, wx, wy, rho2, kin, self.config.damping_ratio, self._g, np.sqrt
-        )
-        return ax, ay, out
-
-    def step(self, n_substeps: int) -> None:
-        """Advance every crane ``n_substeps`` substeps (as :meth:`TowerCraneModel.step`).
-
-        The common case (no drive jumps, every crane integrated and past its
-        first substep) takes :meth:`_smooth_substep`, with the drive
-        coordinates stacked into ``(5, n)`` arrays and no per-crane branch;
-        otherwise, from the substep where a swing would leave the cable's
-        reach on, :meth:`_general_substeps` selects each crane's branch by masks.
-        """
-        dt = self.dt
-        n = n_substeps
-        sp = self.space
-        drives = self.drives
-        # the drive coordinates at the start (the profiles replace the drives' arrays)
-        q = np.array([d.position for d in drives])
-        w = np.array([d.velocity for d in drives])
-        c, s = self.slew_cos_sin()
-        profiles = [d.profile(n, dt) for d in drives]
-        self._trig = None  # (the profiles moved the drives)
-        frozen = self.out_of_reach.copy()  # cranes no longer integrated
-        # the payloads' positions and velocities, shape (2, n) each: x, y
-        pos, vel = sp.position.T.copy(), sp.velocity.T.copy()
-        last_acc = self._last_acc
-        end = self._end  # (9, n) rows: an array or a tuple of arrays
-        last_a = self._last_a
-        has_end = self._has_end
-        i = 0
-        if not any(d.jumped for d in drives) and all_true(has_end) and not count_nonzero(frozen):
-            while i < n:
-                acc = np.array([pr[1][i] for pr in profiles])
-                result = self._smooth_substep(q, w, acc, pos, vel, last_acc, end, last_a, c, s)
-                if result is None:  # a swing leaves the reach: the masked path takes over
-                    break
-                q, w, pos, vel, end, last_a, c, s = result
-                last_acc = acc
-                i += 1
-        px, py, vx, vy = pos[0], pos[1], vel[0], vel[1]
-        if i < n:
-            state = (
-                *q, *w, px, py, vx, vy, c, s, last_acc, end, (last_a[0], last_a[1]),
-                has_end.copy(), frozen,
-            )  # fmt: skip
-            px, py, vx, vy, last_acc, end, last_a, has_end, frozen = self._general_substeps(
-                i, n, state, profiles
-            )
-            last_a = np.array(last_a)
-        sp.mark_stepped(dt)
-        self._end = end
-        self._last_acc = np.asarray(last_acc)
-        self._last_a = last_a
-        self._has_end = has_end
-        # the relative state: from the end of the step, or from the drives once out of reach
-        sx, sy, svx, svy = end[0], end[1], end[2], end[3]
-        lnv, lrv = end[6], end[7]
-        dx, dy, wx, wy = px - sx, py - sy, vx - svx, vy - svy
-        if count_nonzero(frozen):
-            d0, d1, d2, d3, d4 = drives
-            cs = frozen
-            psi, rr = d2.position, d3.position
-            om, rdd = d2.velocity, d3.velocity
-            cc, ss = np.cos(psi), np.sin(psi)
-            fsx, fsy = d0.position + rr * cc, d1.position + rr * ss
-            fsvx = d0.velocity + rdd * cc - rr * om * ss
-            fsvy = d1.velocity + rdd * ss + rr * om * cc
-            sx, sy = np.where(cs, fsx, sx), np.where(cs, fsy, sy)
-            dx, dy = np.where(cs, px - fsx, dx), np.where(cs, py - fsy, dy)
-            wx, wy = np.where(cs, vx - fsvx, wx), np.where(cs, vy - fsvy, wy)
-            lnv, lrv = np.where(cs, d4.position, lnv), np.where(cs, d4.velocity, lrv)
-            rho2 = dx * dx + dy * dy
-            dz_out = -np.sqrt(np.maximum(lnv * lnv - rho2, (lnv * _COS_MAX) ** 2))
-            # (the frozen cranes' value of this is discarded)
-            dz_in = -np.sqrt(np.maximum(lnv * lnv - dx * dx - dy * dy, 0.0))
-            dz = np.where(cs, dz_out, dz_in)
-            dzd = (lnv * lrv - (dx * wx + dy * wy)) / dz
-        else:
-            dz, dzd = relative_height(dx, dy, wx, wy, lnv, lrv, np.sqrt)
-        self._relative = (dx, dy, dz, wx, wy, dzd)
-        self._suspension = (sx, sy)
-
-    def _smooth_substep(
-        self, q: np.ndarray, w: np.ndarray, acc: np.ndarray, pos: np.ndarray, vel: np.ndarray,
-        last_acc: np.ndarray, end: tuple[Any, ...], last_a: np.ndarray, c: Any, s: Any,
-    ) -> tuple[Any, ...] | None:  # fmt: skip
-        """One substep of every crane when none jumps, starts afresh or is out of reach.
-
-        ``q``, ``w`` and ``acc`` are the drive coordinates, rates and
-        accelerations, shape ``(5, n)`` in ``INPUTS`` order; ``pos``, ``vel``
-        and ``last_a`` the payloads' position, velocity and last acceleration,
-        shape ``(2, n)`` (x, y); the rest as in :meth:`_general_substeps`.
-        Returns the new ``(q, w, pos, vel, end, last_a, c, s)``, or None (with
-        nothing changed) if a swing would leave the cable's reach.
-        """
-        dt = self.dt
-        loop = jit.compiled(_smooth_loop, _LOOP_FORMULAS)
-        if loop is not None:
-            n = self.n
-            end_rows = end if isinstance(end, np.ndarray) else np.array(end)
-            q1, w1, end1 = np.empty((5, n)), np.empty((5, n)), np.empty((9, n))
-            a1, cs1, h = np.empty((2, n)), np.empty((2, n)), np.empty((2, n))
-            sp = self.space
-            if not loop(
-                q, w, acc, pos, vel, last_acc, end_rows, last_a, c, s, dt, self._g,
-                self.config.damping_ratio, jit.math_function("sqrt"), q1, w1, end1, a1, cs1, h,
-                sp.velocity, sp.force, 0.5 * self.config.payload_mass,
-            ):  # fmt: skip
-                return None
-            _space_step(sp._space, dt)
-            return q1, w1, sp.position.T.copy(), sp.velocity.T.copy(), end1, a1, cs1[0], cs1[1]
-        a0 = last_a
-        differs = acc != last_acc
-        if count_nonzero(differs):
-            changed = np.logical_or.reduce(differs, axis=0)
-            # same state, new drive accelerations: correct the last acceleration
-            ln = q[4]
-            offset = np.array([pos[0] - end[0], pos[1] - end[1]])
-            dtm = tension_change(offset[0], offset[1], acc - last_acc, c, s, q[3], ln)
-            corrected = a0 - dtm * offset / ln
-            a0 = corrected if all_true(changed) else np.where(changed, corrected, a0)
-        # advance the drives' coordinates to the end of the substep
-        q, w = advance_coordinate(q, w, acc, dt)
-        bx, by, ps, r, ln = q
-        bvx, bvy, pw, rd, lr = w
-        c, s = np.cos(ps), np.sin(ps)
-        new_end = suspension_kinematics(bx, by, bvx, bvy, ps, pw, r, rd, ln, lr, tuple(acc), c, s)
-        half = 0.5 * a0 * dt
-        h = vel + half
-        new_pos = pos + h * dt
-        hv = h + half
-        a1x, a1y, out = self._accel(new_pos[0], new_pos[1], hv[0], hv[1], new_end)
-        if count_nonzero(out):
-            return None
-        sp = self.space
-        a1 = np.array([a1x, a1y])
-        sp.velocity[:] = h.T
-        np.multiply(0.5 * self.config.payload_mass, a1.T, out=sp.force)
-        _space_step(sp._space, dt)
-        return q, w, sp.position.T.copy(), sp.velocity.T.copy(), new_end, a1, c, s
-
-    def _general_substeps(
-        self, i0: int, n: int, state: tuple[Any, ...], profiles: list[tuple[Any, Any]]
-    ) -> tuple[Any, ...]:
-        """Substeps ``i0`` to ``n - 1`` with each crane's branch selected by masks.
-
-        ``state`` holds the drive coordinates and rates, the payload's
-        position and velocity, the slew angle's cosine and sine, the
-        first-same-as-last values (the last drive accelerations, the last
-        substep's end kinematics and payload acceleration) and which cranes
-        have them, and which are frozen, at the start of substep ``i0``;
-        returns ``(px, py, vx, vy, last_acc, end, last_a, has_end, frozen)``.
-        """
-        dt = self.dt
-        sp = self.space
-        m = self.config.payload_mass
-        p, v = sp.position, sp.velocity
-        (
-            bx, by, ps, r, ln, bvx, bvy, pw, rd, lr,
-            px, py, vx, vy, c, s, last_acc, end, last_a, has_end, frozen,
-        ) = state  # fmt: skip
-        any_jump = any(d.jumped for d in self.drives)
-        for i in range(i0, n):
-            acc_in = tuple(pr[1][i] for pr in profiles)
-            jumps = [pr[0][i] for pr in profiles]
-            jumped = np.zeros(self.n, dtype=bool)
-            if any_jump:
-                for j in jumps:
-                    jumped |= j != 0.0
-            if count_nonzero(jumped):
-                j0, j1, j2, j3, j4 = jumps
-                svx0 = bvx + rd * c - r * pw * s
-                svy0 = bvy + rd * s + r * pw * c
-                lr0 = lr
-                bvx, bvy, pw, rd, lr = bvx + j0, bvy + j1, pw + j2, rd + j3, lr + j4
-                ivx, ivy = cable_impulse(
-                    px - (bx + r * c), py - (by + r * s), vx, vy, svx0, svy0,
-                    bvx + rd * c - r * pw * s, bvy + rd * s + r * pw * c, ln, lr0, lr,
-                    np.sqrt, np.maximum,
-                )  # fmt: skip
-                vx = np.where(jumped, ivx, vx)
-                vy = np.where(jumped, ivy, vy)
-            fresh = jumped | ~has_end
-            changed = np.zeros(self.n, dtype=bool)
-            for a_new, a_old in zip(acc_in, last_acc, strict=True):
-                changed |= a_new != a_old
-            changed &= ~fresh
-            a0x, a0y = last_a
-            out = np.zeros(self.n, dtype=bool)
-            if count_nonzero(fresh):
-                kin = suspension_kinematics(bx, by, bvx, bvy, ps, pw, r, rd, ln, lr, acc_in, c, s)
-                fx, fy, out0 = self._accel(px, py, vx, vy, kin)
-                a0x, a0y = np.where(fresh, fx, a0x), np.where(fresh, fy, a0y)
-                out |= fresh & out0
-            if count_nonzero(changed):
-                # same state, new drive accelerations: correct the last acceleration
-                d_acc = [a - b for a, b in zip(acc_in, last_acc, strict=True)]
-                dx, dy = px - end[0], py - end[1]
-                dtm = tension_change(dx, dy, d_acc, c, s, r, ln)
-                a0x = np.where(changed, last_a[0] - dtm * dx / ln, a0x)
-                a0y = np.where(changed, last_a[1] - dtm * dy / ln, a0y)
-            # advance the drives' coordinates to the end of the substep
-            a_bx, a_by, a_ps, a_r, a_l = acc_in
-            bx, bvx = advance_coordinate(bx, bvx, a_bx, dt)
-            by, bvy = advance_coordinate(by, bvy, a_by, dt)
-            ps, pw = advance_coordinate(ps, pw, a_ps, dt)
-            r, rd = advance_coordinate(r, rd, a_r, dt)
-            ln, lr = advance_coordinate(ln, lr, a_l, dt)
-            c, s = np.cos(ps), np.sin(ps)
-            new_end = suspension_kinematics(bx, by, bvx, bvy, ps, pw, r, rd, ln, lr, acc_in, c, s)
-            hx, hy = vx + 0.5 * a0x * dt, vy + 0.5 * a0y * dt
-            nx, ny = px + hx * dt, py + hy * dt
-            a1x, a1y, out1 = self._accel(nx, ny, hx + 0.5 * a0x * dt, hy + 0.5 * a0y * dt, new_end)
-            out |= out1
-            newly = out & ~frozen
-            frozen |= out
-            live = ~frozen
-            if count_nonzero(newly):
-                self.out_of_reach |= newly
-            keep_p, keep_v = p[frozen].copy(), v[frozen].copy()
-            v[:, 0], v[:, 1] = hx, hy
-            sp.force[:, 0] = 0.5 * m * a1x
-            sp.force[:, 1] = 0.5 * m * a1y
-            _space_step(sp._space, dt)
-            if count_nonzero(frozen):  # the single model stops integrating them
-                p[frozen], v[frozen] = keep_p, keep_v
-                sp.force[frozen] = 0.0
-            px, py, vx, vy = p[:, 0].copy(), p[:, 1].copy(), v[:, 0].copy(), v[:, 1].copy()
-            end = tuple(np.where(live, x, y) for x, y in zip(new_end, end, strict=True))
-            last_acc = np.where(live, np.array(acc_in), last_acc)
-            last_a = (np.where(live, a1x, last_a[0]), np.where(live, a1y, last_a[1]))
-            has_end = has_end | live
-        return px, py, vx, vy, last_acc, end, last_a, has_end, frozen
+        """Return the radial and tangential modes (see :meth:`TowerCraneBatch.modal_model`)."""
+        return self.batch.modal_model(0)

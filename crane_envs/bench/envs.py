@@ -10,11 +10,11 @@ spaces before the timed loop (the sampler's cost is not counted). A vector
 env's rate counts env steps (N per call), over at least one whole episode
 and its autoreset. Each ratio is the median over the
 rounds of the rate divided by that round's ``CartPole-v1`` rate, so the
-figures survive a machine whose load changes. Each vector env runs once,
-untimed, before the rounds (with numba, the ``fast`` extra, that compiles
-its loops: :mod:`crane_envs.physics.jit`), and the table is followed by
-that run's time; the caption says which path the vector envs took
-(``--numpy-only`` forces the numpy path).
+figures survive a machine whose load changes. Every env runs once,
+untimed, before the rounds (the first run of a process loads the compiled
+physics kernels, or compiles them where numba's cache has none:
+:mod:`crane_envs.physics.jit`), and the table is followed by that run's
+time.
 
 The accuracy figures come from a free swing of each model at its default
 physics step, measured against closed forms that do not use the simulation:
@@ -39,7 +39,6 @@ steps, and the process's peak resident size at the end.
 from __future__ import annotations
 
 import argparse
-import contextlib
 import math
 import resource
 import statistics
@@ -52,10 +51,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from crane_envs.machine import machine_caption
-from crane_envs.physics.jit import available as numba_available
-from crane_envs.physics.jit import numpy_only
-from crane_envs.physics.planar import maths_element_by_element
+from crane_envs.bench.machine import machine_caption
 
 __all__ = ["accuracy", "main", "steps_per_second", "vector_steps_per_second"]
 
@@ -187,7 +183,7 @@ def _free_deflection(
 
 def _two_mass_swing(q0: float, duration: float) -> tuple[float, float]:
     """Frequency error and energy drift of the two-mass-spring model (no damping)."""
-    from crane_envs.physics.benchmark import TwoMassConfig, TwoMassModel
+    from crane_envs.physics.two_mass import TwoMassConfig, TwoMassModel
 
     cfg = TwoMassConfig()
     m = TwoMassModel(cfg, 0.0, (q0, 0.0))
@@ -202,7 +198,7 @@ def _two_mass_swing(q0: float, duration: float) -> tuple[float, float]:
 
 def _beam_swing(q0: float, duration: float) -> tuple[float, float]:
     """Frequency error and energy drift of the beam-spring-mass model (beam still)."""
-    from crane_envs.physics.benchmark import BeamSpringMassConfig, BeamSpringMassModel
+    from crane_envs.physics.beam import BeamSpringMassConfig, BeamSpringMassModel
 
     cfg = BeamSpringMassConfig()
     m = BeamSpringMassModel(cfg, 0.0, (q0, 0.0))
@@ -278,40 +274,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         "--sizes", nargs="*", type=int, default=list(SIZES), help="vector env sizes"
     )
     parser.add_argument("--no-accuracy", action="store_true", help="skip the accuracy figures")
-    parser.add_argument(
-        "--maths-element-by-element",
-        action="store_true",
-        help="run the vector envs on the path of CPUs whose numpy arctan2/arccos differ "
-        "from math's (math's functions applied element by element)",
-    )
-    parser.add_argument(
-        "--numpy-only",
-        action="store_true",
-        help="run the vector envs on their numpy path even with numba installed "
-        "(the path without the fast extra)",
-    )
     args = parser.parse_args(argv)
-    with contextlib.ExitStack() as stack:
-        if args.maths_element_by_element:  # (a numpy path: numba's loops call C's functions)
-            args.numpy_only = True
-            stack.enter_context(maths_element_by_element())
-        if args.numpy_only:
-            stack.enter_context(numpy_only())
-        return _run(args)
-
-
-def _vector_path(args: argparse.Namespace) -> str:
-    """Which path the vector envs ran, for the table's caption."""
-    if args.maths_element_by_element:
-        return (
-            "Vector envs on their numpy path, math's atan2 and acos applied element by "
-            "element (--maths-element-by-element)."
-        )
-    if numba_available():
-        return "numba installed (the fast extra): the tower's vector env runs compiled loops."
-    if args.numpy_only:
-        return "Vector envs on their numpy path (--numpy-only)."
-    return "Vector envs on their numpy path (numba, the fast extra, is not installed)."
+    return _run(args)
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -325,11 +289,12 @@ def _run(args: argparse.Namespace) -> int:
     ratios: dict[tuple[str, str], list[float]] = {}
     cart: list[float] = []
     warmups: list[str] = []
-    for env_id in envs:  # untimed: numba compiles the vector envs' loops once per process
+    for env_id in envs:  # untimed: the first run loads (or compiles) the physics kernels
+        t0 = time.perf_counter()
+        steps_per_second(env_id, 100, args.seed)
         if has_vector_env(env_id) and sizes:
-            t0 = time.perf_counter()
             vector_steps_per_second(env_id, 2, 0, args.seed)
-            warmups.append(f"{env_id.split('/')[-1]} {time.perf_counter() - t0:.1f} s")
+        warmups.append(f"{env_id.split('/')[-1]} {time.perf_counter() - t0:.1f} s")
     for r in range(args.rounds):
         seed = args.seed + r
         p = steps_per_second("CartPole-v1", args.steps, seed)
@@ -347,9 +312,7 @@ def _run(args: argparse.Namespace) -> int:
         f"CartPole-v1 (single env): {_fmt(cart_rate)} steps/s (median of {args.rounds} rounds)",
         "",
         "Env steps per second, and in brackets the ratio to CartPole-v1 in the same round "
-        "(median over the rounds)"
-        + ("; N: native vector env of N cranes." if sizes else ".")
-        + (" " + _vector_path(args) if sizes else ""),
+        "(median over the rounds)" + ("; N: native vector env of N cranes." if sizes else "."),
         "",
         "| env | " + " | ".join(columns) + " | peak Python memory (MiB) |",
         "|---|" + "---|" * (len(columns) + 1),
@@ -371,8 +334,9 @@ def _run(args: argparse.Namespace) -> int:
     if warmups:
         lines += [
             "",
-            "Untimed warm-up before the rounds (one run of each vector env, N = 2, over an "
-            "episode; with numba it compiles the loops): " + ", ".join(warmups) + ".",
+            "Untimed warm-up before the rounds (100 steps of each env and an episode of its "
+            "vector env, N = 2: the first run of a process loads the compiled physics "
+            "kernels, or compiles them where numba's cache has none): " + ", ".join(warmups) + ".",
         ]
     if not args.no_accuracy:
         lines += [

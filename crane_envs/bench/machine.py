@@ -1,8 +1,8 @@
 """The machine a figure was measured on: the caption every benchmark command prints.
 
 Timings mean little without the machine behind them, so each command that
-prints one (``python -m crane_envs.bench``, ``python -m crane_envs.soak``,
-``python -m baselines.bench_shapers``, ``python -m agents.bench``,
+prints one (``python -m crane_envs.bench``, ``python -m crane_envs.bench.soak``,
+``python -m baselines.bench``, ``python -m agents.bench``,
 ``crane-shaping compare``) ends with :func:`machine_caption`: the CPU model,
 the logical CPUs this process may use, the load average when it ran (other
 work on the machine), the operating system, Python, numpy's BLAS library and

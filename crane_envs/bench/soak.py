@@ -1,6 +1,6 @@
 """Soak test: many steps of every env with random and extreme actions.
 
-``python -m crane_envs.soak --steps 1000000`` steps each registered env (and
+``python -m crane_envs.bench.soak --steps 1000000`` steps each registered env (and
 the domain-randomization wrapper) through ``gymnasium.make``, and the planar
 and tower cranes' native vector envs (``gymnasium.make_vec``, N = 8), with a mix of
 actions: uniform in the box, bang-bang, far outside the box (up to 1e300),
@@ -29,7 +29,7 @@ import gymnasium as gym
 import numpy as np
 
 import crane_envs  # noqa: F401  (registers the ids)
-from crane_envs.machine import machine_caption
+from crane_envs.bench.machine import machine_caption
 from crane_envs.wrappers import DomainRandomization
 
 __all__ = ["ENVS", "SoakResult", "main", "rss_bytes", "soak"]
@@ -301,7 +301,7 @@ def format_table(results: Sequence[SoakResult]) -> str:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the soak from the command line; return the exit status (0: every env passed)."""
-    parser = argparse.ArgumentParser(prog="python -m crane_envs.soak", description=__doc__)
+    parser = argparse.ArgumentParser(prog="python -m crane_envs.bench.soak", description=__doc__)
     parser.add_argument("--steps", type=int, default=1_000_000, help="steps per env")
     parser.add_argument("--env", action="append", choices=sorted(ENVS), help="env (repeatable)")
     parser.add_argument("--seed", type=int, default=0)

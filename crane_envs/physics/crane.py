@@ -1,0 +1,308 @@
+"""What the crane models share: the plant's checks, a batch of cranes, the model of one.
+
+:mod:`crane_envs.physics.planar` and :mod:`crane_envs.physics.tower` model
+``n`` cranes of one configuration as a batch, a subclass of
+:class:`CraneBatch` (its configuration, drives, commands, effort and the
+work arrays of its compiled step), and one crane as a batch of one seen
+through floats, a subclass of :class:`OneCrane`. Both configurations
+extend :class:`CraneConfig`, the nominal plant every crane has.
+"""
+
+from __future__ import annotations
+
+import operator
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any, ClassVar, Generic, TypeVar, overload
+
+import numpy as np
+from numpy.typing import NDArray
+
+from crane_envs.checks import (
+    LENGTH_RANGE,
+    MASS_RANGE,
+    PHYSICS_DT_RANGE,
+    interval,
+    real,
+    set_checked,
+)
+from crane_envs.physics.chipmunk import RawSpace
+from crane_envs.physics.drives import (
+    DriveBatch,
+    DriveColumns,
+    DriveSpec,
+    DriveTable,
+    check_drive_specs,
+    command_drives,
+)
+
+__all__ = ["GRAVITY", "CraneBatch", "CraneConfig", "FirstCrane", "OneCrane"]
+
+FloatArray = NDArray[np.float64]
+
+
+GRAVITY = 9.81
+"""Standard gravity used by every model (m/s^2)."""
+
+
+@dataclass(frozen=True)
+class CraneConfig:
+    """What every crane configuration holds: the nominal plant, the hoist range, the substep.
+
+    The base of :class:`~crane_envs.physics.planar.PlanarCraneConfig` and
+    :class:`~crane_envs.physics.tower.TowerCraneConfig` (which document these
+    fields with their own defaults).
+
+    Parameters
+    ----------
+    cable_length : float
+        Cable length, m, > 0.
+    payload_mass : float
+        Payload mass, kg, > 0.
+    damping_ratio : float
+        Swing damping ratio, in [0, 1).
+    physics_dt : float
+        Physics substep, s, > 0.
+    cable_length_limits : tuple of float
+        Hoist range, m.
+    gravity : float
+        Gravitational acceleration, m/s^2.
+    """
+
+    cable_length: float = 1.0
+    payload_mass: float = 1.0
+    damping_ratio: float = 0.0
+    physics_dt: float = 0.002
+    cable_length_limits: tuple[float, float] = (0.3, 3.0)
+    gravity: float = GRAVITY
+
+    DRIVES: ClassVar[tuple[str, ...]] = ()
+    """The fields that hold a :class:`~crane_envs.physics.drives.DriveSpec` (the subclass's)."""
+
+    def __post_init__(self) -> None:
+        """Check the fields (errors name them) and store them as floats.
+
+        Lengths lie in :data:`~crane_envs.checks.LENGTH_RANGE`, the mass in
+        :data:`~crane_envs.checks.MASS_RANGE`, ``damping_ratio`` in [0, 1),
+        ``physics_dt`` in :data:`~crane_envs.checks.PHYSICS_DT_RANGE`,
+        ``gravity`` in (0, 1000] m/s^2; then the subclass's own fields
+        (``_checked_fields``), and the :attr:`DRIVES` are drive specs.
+        """
+        limits = self.cable_length_limits
+        set_checked(
+            self,
+            {
+                "cable_length": real("cable_length", self.cable_length, *LENGTH_RANGE, unit="m"),
+                "payload_mass": real("payload_mass", self.payload_mass, *MASS_RANGE, unit="kg"),
+                "damping_ratio": real(
+                    "damping_ratio", self.damping_ratio, 0.0, 1.0, high_open=True
+                ),
+                "physics_dt": real("physics_dt", self.physics_dt, *PHYSICS_DT_RANGE, unit="s"),
+                "gravity": real("gravity", self.gravity, 0.0, 1e3, low_open=True, unit="m/s^2"),
+                "cable_length_limits": interval(
+                    "cable_length_limits", limits, *LENGTH_RANGE, strict=True, unit="m"
+                ),
+            },
+        )
+        set_checked(self, self._checked_fields())
+        check_drive_specs(self, self.DRIVES)
+
+    def _checked_fields(self) -> dict[str, object]:
+        """Check the subclass's own fields (the plant's are checked); return their values."""
+        return {}
+
+
+C = TypeVar("C", bound=CraneConfig)
+
+
+class CraneBatch(Generic[C]):
+    """What every crane model's batch shares: its drives, commands, effort and work arrays.
+
+    Subclasses call ``CraneBatch.__init__``, set ``input_names``, their
+    drives (:meth:`_set_drives`) and ``space`` and then :meth:`_place_all`;
+    they implement ``_place`` (:meth:`place` but the observation),
+    ``_observe`` and ``_step`` (the call of their compiled kernel).
+
+    Parameters
+    ----------
+    config : CraneConfig
+        Physical configuration, shared by the cranes.
+    n : int
+        Number of cranes, >= 1.
+    """
+
+    drive_batch: DriveBatch
+    input_names: tuple[str, ...]
+    space: RawSpace
+    SCRATCH_ROWS: ClassVar[int]
+    """Rows of the work array of the model's kernel (each of shape ``(n, n_substeps)``)."""
+
+    def __init__(self, config: C, n: int) -> None:
+        self.config = config
+        self.n = int(n)
+        if self.n < 1:
+            raise ValueError(f"n must be >= 1, got {n!r}")
+        self.dt = config.physics_dt
+
+    def _set_drives(
+        self, specs: Mapping[str, DriveSpec], limits: Mapping[str, tuple[float, float]]
+    ) -> None:
+        """Build every crane's drives: the spec and position limits (m or rad) of each input."""
+        names = self.input_names
+        self.drive_batch = DriveBatch([specs[m] for m in names], [limits[m] for m in names], self.n)
+
+    def _place_all(self) -> None:
+        """Put every crane at its default start, at rest, and compute what the envs observe."""
+        for i in range(self.n):
+            self._place(i, None, None)
+        self._observe(np.arange(self.n))
+
+    def place(self, i: int, start: Any = None, swing: Sequence[float] | None = None) -> None:
+        """Give crane ``i`` a fresh episode's state: its drives at rest, its swing ``swing``.
+
+        Parameters
+        ----------
+        i : int
+            The crane.
+        start : object, optional
+            Where it starts (the planar crane's suspension point x, m; the
+            tower's base position, m); None for the origin.
+        swing : sequence of float, optional
+            Its initial swing (the model's own coordinates); None at rest.
+        """
+        self._place(i, start, swing)
+        self._observe(np.array([i]))
+
+    def _place(self, i: int, start: Any, swing: Sequence[float] | None) -> None:
+        raise NotImplementedError  # pragma: no cover - abstract
+
+    def step(self, n_substeps: int) -> None:
+        """Advance every crane ``n_substeps`` substeps of ``physics_dt`` with the commands held.
+
+        One call of the model's compiled kernel (``_step``) with a work array
+        of :attr:`SCRATCH_ROWS` rows.
+        """
+        self._step(n_substeps, self._work(self.SCRATCH_ROWS, n_substeps))
+        self.space.mark_stepped(self.dt)
+
+    def _step(self, n_substeps: int, scratch: FloatArray) -> None:
+        raise NotImplementedError  # pragma: no cover - abstract
+
+    def _observe(self, cranes: NDArray[np.int64]) -> None:
+        """Compute the figures the envs observe of ``cranes`` (after a step or a placement)."""
+        raise NotImplementedError  # pragma: no cover - abstract
+
+    @property
+    def drives(self) -> list[DriveColumns]:
+        """Each input's drives across the cranes (views of :attr:`drive_batch`'s table)."""
+        return self.drive_batch.inputs
+
+    @property
+    def drive_table(self) -> DriveTable:
+        """The drives' table (input-major: drive ``j`` of crane ``i`` is row ``j * n + i``)."""
+        return self.drive_batch.table
+
+    def drives_still(self) -> NDArray[np.bool_]:
+        """Whether every drive of each crane is still (velocity zero, no end stop pending)."""
+        return self.drive_batch.still()
+
+    def effort(self) -> list[FloatArray]:
+        """Each drive's velocity variation so far (m/s or rad/s), in input order."""
+        return self.drive_batch.effort()
+
+    def set_commands(self, commands: Any) -> None:
+        """Velocity commands, shape ``(n_inputs, n)``, each clipped to its drive's top speed."""
+        self.drive_batch.set_commands(commands)
+
+    def _work(self, rows: int, n_substeps: int) -> FloatArray:
+        """Return a work array of shape ``(rows, n, n_substeps)`` for a step's kernel (kept)."""
+        cache: dict[tuple[int, int], FloatArray] = self.__dict__.setdefault("_work_arrays", {})
+        key = (rows, n_substeps)
+        if key not in cache:
+            cache[key] = np.zeros((rows, self.n, n_substeps))
+        return cache[key]
+
+
+class OneCrane(Generic[C]):
+    """A crane model of one crane: a batch of one (:attr:`batch`), seen through floats.
+
+    Subclasses set :attr:`batch_class`; ``drives`` maps each input to its
+    :class:`~crane_envs.physics.drives.Drive` (a view of the batch's table).
+
+    Parameters
+    ----------
+    config : CraneConfig
+        Physical configuration.
+    start : object, optional
+        Where the crane starts (the batch's ``place``: the suspension point's
+        x of the planar crane, m; the tower's base position, m); None for the
+        origin.
+    swing : sequence of float, optional
+        The initial swing (the batch's ``place``); default at rest.
+
+    Notes
+    -----
+    Build a new model for every episode: its Chipmunk space is new.
+    """
+
+    batch_class: ClassVar[type[CraneBatch[Any]]]
+    batch: Any
+
+    def __init__(self, config: C, start: Any = None, swing: Sequence[float] | None = None) -> None:
+        self.config = config
+        self.batch = self.batch_class(config, 1)
+        self.batch.place(0, start, swing)
+        self.dt = config.physics_dt
+        self.time = 0.0
+        self.input_names: tuple[str, ...] = self.batch.input_names
+        self._bind_drives()
+
+    def _bind_drives(self) -> None:
+        drives = self.batch.drive_batch
+        self.drives = {name: drives.view(j) for j, name in enumerate(self.input_names)}
+        self._drive_list = [self.drives[m] for m in self.input_names]
+
+    def set_commands(self, commands: Sequence[float]) -> None:
+        """Velocity commands in ``input_names`` order (m/s or rad/s), clipped to speed."""
+        command_drives(self._drive_list, commands)
+
+    def step(self, n_substeps: int) -> None:
+        """Advance ``n_substeps`` physics substeps of ``physics_dt`` with the commands held."""
+        self.batch.step(n_substeps)
+        self.time += n_substeps * self.dt
+
+    def __getstate__(self) -> dict[str, Any]:
+        """Pickle the model; its drive views are rebuilt on restore."""
+        state = self.__dict__.copy()
+        del state["drives"], state["_drive_list"]
+        return state
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        """Restore a pickled model."""
+        self.__dict__.update(state)
+        self._bind_drives()
+
+
+class FirstCrane:
+    """Crane 0's entry of an array attribute of a model's batch, read as a float.
+
+    A descriptor of :class:`OneCrane` subclasses, one per figure the batch
+    holds per crane: ``cable_length = FirstCrane("cable_length", "Cable length (m).")``.
+    """
+
+    def __init__(self, attribute: str, doc: str) -> None:
+        self.attribute = attribute
+        self._array = operator.attrgetter(f"batch.{attribute}")
+        self.__doc__ = doc
+
+    @overload
+    def __get__(self, crane: None, owner: type | None = None) -> FirstCrane: ...
+
+    @overload
+    def __get__(self, crane: OneCrane[Any], owner: type | None = None) -> float: ...
+
+    def __get__(self, crane: OneCrane[Any] | None, owner: type | None = None) -> float | FirstCrane:
+        """Return crane 0's figure (the descriptor itself when read from the class)."""
+        if crane is None:
+            return self
+        return self._array(crane).item(0)  # a Python float
