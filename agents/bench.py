@@ -10,8 +10,8 @@ one torch thread), for the same number of env steps twice: once on
 ``DummyVecEnv`` of N single envs (each with ``Monitor``, as ``agents.train``
 builds them) and once on the native vector env of N cranes through
 :mod:`agents.vec_env` (with ``VecMonitor``), alternating over the rounds in
-one process (each native vector env runs once, untimed, before: with
-numba, the ``fast`` extra, that compiles its loops). Both sides get the
+one process (each native vector env runs once, untimed, before: the first
+run of a process loads the compiled physics kernels). Both sides get the
 same hyperparameters. The native vector env
 steps the registered env as it is, so both sides train without the
 config's ``randomize`` and ``residual`` blocks (the overrides
@@ -40,8 +40,8 @@ import time
 from collections.abc import Mapping, Sequence
 from typing import Any
 
+from crane_envs.bench.machine import machine_caption
 from crane_envs.extras import entry_point
-from crane_envs.machine import machine_caption
 
 __all__ = ["BENCH_OVERRIDES", "bench_config", "config_minibatches", "main", "ppo_timing"]
 
@@ -111,7 +111,7 @@ def ppo_timing(
     from stable_baselines3.common.monitor import Monitor
     from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
 
-    from agents.train import RUN_KEYS, _env_kwargs, make_env, require_train_extra
+    from agents.train import RUN_KEYS, env_kwargs_from_config, make_env, require_train_extra
     from agents.vec_env import make_native_vec_env
 
     _, torch = require_train_extra()
@@ -120,7 +120,9 @@ def ppo_timing(
     env_kwargs = dict(config.get("env_kwargs") or {})
     vec: Any
     if kind == "native":
-        vec = VecMonitor(make_native_vec_env(env_id, n_envs, seed, **_env_kwargs(env_kwargs)))
+        vec = VecMonitor(
+            make_native_vec_env(env_id, n_envs, seed, **env_kwargs_from_config(env_kwargs))
+        )
     else:
         vec = make_vec_env(
             lambda: make_env(env_id, env_kwargs, {}),
@@ -153,7 +155,7 @@ def ppo_timing(
 @entry_point("python -m agents.bench")
 def main(argv: Sequence[str] | None = None) -> int:
     """Command-line entry point; prints the markdown table."""
-    from agents.train import parse_pairs
+    from agents.train import add_pairs_option, parse_pairs
 
     parser = argparse.ArgumentParser(
         prog="python -m agents.bench", description=__doc__.splitlines()[0]
@@ -168,13 +170,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--rollouts", type=int, default=1, help="PPO rollouts per timing")
     parser.add_argument("--rounds", type=int, default=2, help="alternating timing rounds")
     parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument(
-        "--hyperparams",
-        nargs="*",
-        default=[],
-        metavar="KEY=VALUE",
-        help="config overrides for both sides (YAML values)",
-    )
+    add_pairs_option(parser, "--hyperparams", "config overrides for both sides (YAML values)")
     parser.add_argument(
         "--minibatches",
         type=int,
@@ -190,9 +186,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         "| native + adapter (steps/s) | ratio | updates (µs per env step) | bound |",
         "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
-    from crane_envs.bench import has_vector_env, vector_steps_per_second
+    from crane_envs.bench.envs import has_vector_env, vector_steps_per_second
 
-    for env_id in args.envs:  # untimed: numba (the fast extra) compiles the vector env's loops
+    for env_id in args.envs:  # untimed: the first run loads (or compiles) the physics kernels
         if has_vector_env(env_id):
             vector_steps_per_second(env_id, 2, 0, args.seed)
     for env_id, n in ((e, n) for e in args.envs for n in args.sizes):

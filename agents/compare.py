@@ -25,6 +25,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from baselines.evaluation import PLANAR_ID, TOWER_ID
 from crane_envs.extras import MissingExtraError, entry_point
 
 __all__ = ["MODELS", "main", "policy_specs", "shipped_agents", "sweep_table"]
@@ -32,8 +33,6 @@ __all__ = ["MODELS", "main", "policy_specs", "shipped_agents", "sweep_table"]
 MODELS = Path(__file__).parent / "models"
 """Folder of the shipped agents (one run folder each)."""
 
-PLANAR_ID = "crane_envs/PlanarCrane-v0"
-TOWER_ID = "crane_envs/TowerCrane-v0"
 SHAPER_DESIGN_ID = "crane_envs/ShaperDesign-v0"
 
 
@@ -81,7 +80,7 @@ def _learned_shaper_policy(run: Path, inputs: Sequence[str], env: Any) -> Any:
 
 
 def policy_specs(agent_dirs: Sequence[str | Path] | None = None) -> list[Any]:
-    """Policy specs of learned agents for :func:`baselines.evaluate.evaluate`.
+    """Policy specs of learned agents for :func:`baselines.evaluation.evaluate`.
 
     Parameters
     ----------
@@ -90,7 +89,7 @@ def policy_specs(agent_dirs: Sequence[str | Path] | None = None) -> list[Any]:
 
     Returns
     -------
-    list of baselines.evaluate.PolicySpec
+    list of baselines.evaluation.PolicySpec
         Named after the folders; a ShaperDesign agent gives one spec per crane.
 
     Raises
@@ -99,7 +98,7 @@ def policy_specs(agent_dirs: Sequence[str | Path] | None = None) -> list[Any]:
         For a folder that is not a run folder or an agent of another env.
     """
     from agents.train import require_train_extra
-    from baselines.evaluate import PolicySpec
+    from baselines.evaluation import PolicySpec
 
     require_train_extra()  # an ImportError naming the train extra, before any spec
     runs = shipped_agents() if agent_dirs is None else [Path(d) for d in agent_dirs]
@@ -165,8 +164,8 @@ def sweep_table(
     residual swing over every scenario (deg), its value at each frequency
     error, and the mean move time (s).
     """
-    from baselines.evaluate import DRIVES, evaluate, frequency_scenarios, nominal_scenarios
-    from baselines.evaluate import policy_specs as baseline_specs
+    from baselines.evaluation import DRIVES, evaluate, frequency_scenarios, nominal_scenarios
+    from baselines.evaluation import policy_specs as baseline_specs
 
     specs = policy_specs(agent_dirs=runs)
     env_ids = {s.env_id for s in specs}

@@ -1,7 +1,7 @@
 r"""Residual learned shapers: an analytical shaper's command plus a learned feedback correction.
 
 A *residual* agent drives the same inputs as a baseline policy of
-:mod:`baselines.evaluate` (``zvd`` on the planar crane, ``robust_slew`` on the tower
+:mod:`baselines.evaluation` (``zvd`` on the planar crane, ``robust_slew`` on the tower
 crane), designed on the **nominal** model. Once the baseline's command has
 ended, the agent sees the swing it left (the plant may differ from the
 model) and has a correction ``window`` of a few tenths of a second (planar)
@@ -71,12 +71,12 @@ def build_base_policy(env_id: str, name: str, env: Any) -> Any:
     env_id : str
         ``crane_envs/PlanarCrane-v0`` or ``crane_envs/TowerCrane-v0``.
     name : str
-        A policy of :func:`baselines.evaluate.policy_specs` (e.g. ``"zvd"``,
+        A policy of :func:`baselines.evaluation.policy_specs` (e.g. ``"zvd"``,
         ``"mi_zv"``); ``env`` must drive the inputs that policy drives.
     env : gymnasium.Env
         The nominal env (the design model).
     """
-    from baselines.evaluate import policy_specs
+    from baselines.evaluation import policy_specs
 
     specs = policy_specs(env_id)
     if name not in specs:
@@ -270,7 +270,8 @@ class ResidualShaping(gym.Wrapper):
         low = np.concatenate([inner.low, np.full(n_extra, -np.inf, np.float32)])
         high = np.concatenate([inner.high, np.full(n_extra, np.inf, np.float32)])
         self.observation_space = spaces.Box(low, high, dtype=np.float32)
-        names = list(env.unwrapped.observation_names)
+        crane: Any = env.unwrapped
+        names = list(crane.observation_names)
         self._velocity_index = [i for i, n in enumerate(names) if n.endswith(".velocity")]
         self._base = np.zeros(self.command.n_actions)
         self._obs: NDArray[Any] = np.zeros(0)
@@ -329,7 +330,8 @@ class ResidualShaping(gym.Wrapper):
         self._last_info = info
         if terminated or truncated:
             amp = self._swing(info)
-            error = float(self.env.unwrapped.position_error())
+            crane: Any = self.env.unwrapped
+            error = float(crane.position_error())
             reward -= w["swing"] * math.degrees(amp) + w["position"] * error
             info = {**info, "residual_swing": amp, "final_position_error": error}
             self._done = True

@@ -38,9 +38,11 @@ def _design_env(config: dict[str, Any]) -> Any:
     import gymnasium as gym
 
     import crane_envs  # noqa: F401  (registers the ids)
-    from agents.train import _env_kwargs
+    from agents.train import env_kwargs_from_config
 
-    return gym.make(SHAPER_DESIGN_ID, **_env_kwargs(config.get("env_kwargs") or {})).unwrapped
+    return gym.make(
+        SHAPER_DESIGN_ID, **env_kwargs_from_config(config.get("env_kwargs") or {})
+    ).unwrapped
 
 
 def design_shaper(agent: Any, omega: float, zeta: float = 0.0) -> Any:

@@ -37,10 +37,10 @@ value, a grid axis), ``uniform: [low, high]``, ``loguniform: [low, high]``,
 Each trial trains through :func:`agents.train.train` with a callback that,
 every ``report_every`` env steps, saves the model (and its observation
 normalization) as a Tune checkpoint and reports the trial's residual swing
-on the evaluation harness (:func:`baselines.evaluate.evaluate`) to Tune: the
+on the evaluation harness (:func:`baselines.evaluation.evaluate`) to Tune: the
 *robust residual swing* is the mean residual swing (deg) over the nominal
 plant and the natural-frequency errors of ``evaluation`` (by cable length,
-:func:`baselines.evaluate.frequency_scenarios`), ``evaluation.seeds`` moves
+:func:`baselines.evaluation.frequency_scenarios`), ``evaluation.seeds`` moves
 each, of the policy designed on the nominal configuration. A trial whose
 worker fails is restarted from its last checkpoint (``max_failures`` times,
 Tune's ``FailureConfig``); the step count goes on from there. The last
@@ -506,9 +506,9 @@ def robust_evaluation(
     """Residual swing of a policy over the nominal plant and natural-frequency errors.
 
     The policy is built by ``build(env)`` on the nominal env (a
-    :class:`baselines.evaluate.PolicySpec`) and run by
-    :func:`baselines.evaluate.evaluate` on the nominal plant and on the
-    plants of :func:`baselines.evaluate.frequency_scenarios`, ``seeds`` moves
+    :class:`baselines.evaluation.PolicySpec`) and run by
+    :func:`baselines.evaluation.evaluate` on the nominal plant and on the
+    plants of :func:`baselines.evaluation.frequency_scenarios`, ``seeds`` moves
     each.
 
     Parameters
@@ -533,7 +533,7 @@ def robust_evaluation(
         ``by_error``: the mean residual swing (deg) per frequency error
         (keys like ``"-0.2"``, ``"0"`` the nominal plant).
     """
-    from baselines import evaluate as ev
+    from baselines import evaluation as ev
 
     kwargs = dict(env_kwargs)
     spec = ev.PolicySpec("agent", build)
@@ -749,7 +749,7 @@ class SweepResult:
     Attributes
     ----------
     out : Path
-        Output folder.
+        Output folder (``results.csv``, ``results.md``, ``best/``).
     rows : list of dict
         One per trial, ranked (the rows of ``results.csv``).
     best_dir : Path or None
@@ -990,7 +990,7 @@ def sweep(
         For a bad sweep file, resuming where there is no sweep, or starting
         a new sweep where one already is.
     """
-    from baselines.distributed import ray_session, require_ray
+    from baselines.evaluation.ray_backend import ray_session, require_ray
 
     require_ray("agents.sweep")
     from agents.train import require_train_extra
@@ -1075,14 +1075,17 @@ def sweep(
     )
 
 
-@entry_point("python -m agents.sweep")
+_PROG = "python -m agents.sweep"
+_DESCRIPTION = (
+    "Run a sweep of learned-shaper trainings on Ray Tune, rank the trials by robust residual "
+    "swing and export the best one."
+)
+
+
+@entry_point(_PROG)
 def main(argv: Sequence[str] | None = None) -> int:
     """Command-line entry point; exit status 0 when every trial finished, 1 if not, 2 on errors."""
-    parser = argparse.ArgumentParser(
-        prog="python -m agents.sweep",
-        description="Run a sweep of learned-shaper trainings on Ray Tune, rank the trials by "
-        "robust residual swing and export the best one.",
-    )
+    parser = argparse.ArgumentParser(prog=_PROG, description=_DESCRIPTION)
     parser.add_argument("sweep_file", metavar="SWEEP.yml", help="the sweep file (YAML)")
     parser.add_argument("--out", default=None, help="output folder (default sweeps/<name>)")
     parser.add_argument(
@@ -1126,7 +1129,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"best trial exported to {result.best_dir}")
     if not result.complete:
         print(
-            f"not every trial finished; continue with: python -m agents.sweep "
+            f"not every trial finished; continue with: {_PROG} "
             f"{shlex.quote(args.sweep_file)} --out {shlex.quote(str(result.out))} --resume",
             file=sys.stderr,
         )

@@ -31,9 +31,37 @@ import time
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from crane_envs.extras import entry_point
+
+if TYPE_CHECKING:
+    import numpy as np
+    from numpy.typing import NDArray
+    from stable_baselines3.common.vec_env import VecEnv, VecNormalize
+
+__all__ = [
+    "HYPERPARAMS",
+    "RESIDUAL_KEYS",
+    "RUN_KEYS",
+    "VECNORMALIZE",
+    "Agent",
+    "TrainResult",
+    "add_pairs_option",
+    "env_kwargs_from_config",
+    "evaluate_model",
+    "load_agent",
+    "load_config",
+    "main",
+    "make_env",
+    "parse_pairs",
+    "parse_value",
+    "policy_from_model",
+    "require_train_extra",
+    "residual_base",
+    "residual_swing_callback",
+    "train",
+]
 
 HYPERPARAMS = Path(__file__).parent / "hyperparams"
 RUN_KEYS = ("n_timesteps", "n_envs", "env_kwargs", "randomize", "normalize", "residual", "vec_env")
@@ -83,6 +111,21 @@ def parse_pairs(pairs: Sequence[str], option: str) -> dict[str, Any]:
     return out
 
 
+def add_pairs_option(parser: argparse.ArgumentParser, option: str, description: str) -> None:
+    """Add a ``KEY=VALUE ...`` option to ``parser``; read it back with :func:`parse_pairs`.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The command's parser.
+    option : str
+        The option, e.g. ``"--hyperparams"``.
+    description : str
+        Its help text.
+    """
+    parser.add_argument(option, nargs="*", default=[], metavar="KEY=VALUE", help=description)
+
+
 def load_config(
     algo: str,
     env_id: str,
@@ -110,7 +153,19 @@ RESIDUAL_KEYS = ("base", "scale", "deadband", "window", "reward")
 """Keys of a config's ``residual`` block (:mod:`agents.residual`)."""
 
 
-def _env_kwargs(env_kwargs: Mapping[str, Any]) -> dict[str, Any]:
+def env_kwargs_from_config(env_kwargs: Mapping[str, Any]) -> dict[str, Any]:
+    """Return a config's ``env_kwargs`` as env keyword arguments: YAML lists become tuples.
+
+    Parameters
+    ----------
+    env_kwargs : mapping
+        The ``env_kwargs`` block of a config (e.g. ``{"actuated": ["slew"]}``).
+
+    Returns
+    -------
+    dict
+        The same keys, lists as tuples (``{"actuated": ("slew",)}``).
+    """
     return {k: tuple(v) if isinstance(v, list) else v for k, v in env_kwargs.items()}
 
 
@@ -130,7 +185,7 @@ def residual_base(
         raise ValueError("residual needs 'base', the baseline policy to correct (e.g. zvd)")
     if env is not None:
         return build_base_policy(env_id, str(residual["base"]), env)
-    nominal = gym.make(env_id, **_env_kwargs(env_kwargs))
+    nominal = gym.make(env_id, **env_kwargs_from_config(env_kwargs))
     try:
         return build_base_policy(env_id, str(residual["base"]), nominal)
     finally:
@@ -154,7 +209,7 @@ def make_env(
     import crane_envs  # noqa: F401  (registers the ids)
     from crane_envs.wrappers import DomainRandomization
 
-    kwargs = _env_kwargs(env_kwargs)
+    kwargs = env_kwargs_from_config(env_kwargs)
     if randomize:
         ranges = {k: tuple(v) for k, v in randomize.items()}
         env: Any = DomainRandomization(env_id, ranges, **kwargs)
@@ -316,7 +371,9 @@ def policy_from_model(
 
         nominal = env
         if nominal is None:
-            nominal = gym.make(config["env_id"], **_env_kwargs(config.get("env_kwargs") or {}))
+            nominal = gym.make(
+                config["env_id"], **env_kwargs_from_config(config.get("env_kwargs") or {})
+            )
         base = residual_base(config["env_id"], {}, residual, nominal)
         command = ResidualCommand.for_env(base, nominal, **correction_settings(residual))
         if env is None:
@@ -348,17 +405,18 @@ class Agent:
 
     def predict(
         self,
-        observation: Any,
-        state: Any = None,
-        episode_start: Any = None,
+        observation: NDArray[Any],
+        state: tuple[NDArray[Any], ...] | None = None,
+        episode_start: NDArray[np.bool_] | None = None,
         deterministic: bool = True,
-    ) -> tuple[Any, Any]:
-        """Return the action for one raw observation (SB3's ``predict`` signature)."""
+    ) -> tuple[NDArray[Any], tuple[NDArray[Any], ...] | None]:
+        """Return the action for one raw observation (SB3's ``predict`` signature and types)."""
         obs = observation
         if self.command is None:
             if self._stats is not None:
                 obs = self._stats.normalize_obs(obs)
-            return self.model.predict(obs, state, episode_start, deterministic)
+            action, next_state = self.model.predict(obs, state, episode_start, deterministic)
+            return action, next_state
         import numpy as np
 
         obs = np.asarray(obs)
@@ -489,8 +547,8 @@ def train(
 
         from agents.vec_env import make_native_vec_env
 
-        vec_env = VecMonitor(
-            make_native_vec_env(env_id, n_envs, seed, **_env_kwargs(merged_env_kwargs))
+        vec_env: VecEnv = VecMonitor(
+            make_native_vec_env(env_id, n_envs, seed, **env_kwargs_from_config(merged_env_kwargs))
         )
     else:
         vec_env = make_vec_env(
@@ -503,14 +561,16 @@ def train(
     # plants each time)
     eval_env = make_env(env_id, merged_env_kwargs, randomize)
     normalize = bool(config.get("normalize", False))
+    normalizer: VecNormalize | None = None
     if normalize:
         from stable_baselines3.common.vec_env import VecNormalize
 
         stats = None if resume is None else _vecnormalize_beside(Path(resume))
         if stats is not None:
-            vec_env = VecNormalize.load(str(stats), vec_env)
+            normalizer = VecNormalize.load(str(stats), vec_env)
         else:
-            vec_env = VecNormalize(vec_env, gamma=float(config.get("gamma", 0.99)))
+            normalizer = VecNormalize(vec_env, gamma=float(config.get("gamma", 0.99)))
+        vec_env = normalizer
     algo_kwargs = {k: v for k, v in config.items() if k not in RUN_KEYS}
     policy = algo_kwargs.pop("policy", "MlpPolicy")
     cls = algorithms[algo]
@@ -544,8 +604,8 @@ def train(
     seconds = time.perf_counter() - t0
     model_path = run_dir / "model.zip"
     model.save(str(model_path))
-    if normalize:
-        vec_env.save(str(run_dir / VECNORMALIZE))
+    if normalizer is not None:
+        normalizer.save(str(run_dir / VECNORMALIZE))
     evaluation = evaluate_model(live, eval_env, eval_episodes, seed + 10_000)
     evaluation["timesteps"] = float(model.num_timesteps)
     evaluation["train_seconds"] = seconds
@@ -571,20 +631,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--algo", required=True, choices=["ppo", "sac", "td3"])
     parser.add_argument("--env", required=True, help="env id, e.g. crane_envs/PlanarCrane-v0")
     parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument(
-        "--env-kwargs",
-        nargs="*",
-        default=[],
-        metavar="K=V",
-        help="env arguments (values parsed as YAML)",
-    )
-    parser.add_argument(
-        "--hyperparams",
-        nargs="*",
-        default=[],
-        metavar="K=V",
-        help="override config keys (values parsed as YAML)",
-    )
+    add_pairs_option(parser, "--env-kwargs", "env arguments (values parsed as YAML)")
+    add_pairs_option(parser, "--hyperparams", "override config keys (values parsed as YAML)")
     parser.add_argument("--timesteps", type=int, default=None, help="total env steps")
     parser.add_argument("--out", default=None, help="run folder")
     parser.add_argument("--resume", default=None, help="checkpoint .zip to continue from")

@@ -107,7 +107,7 @@ def _adapter_class() -> Any:
             """Reset every env (seeded by the last ``seed()`` call, once)."""
             obs, _ = self.venv.reset(seed=self._seed, options=self._options or None)
             self._seed = None
-            self.reset_infos = [{} for _ in range(self.num_envs)]
+            self.reset_infos = [dict[str, Any]() for _ in range(self.num_envs)]
             self._returns[:] = 0.0
             self._lengths[:] = 0
             return obs

@@ -64,9 +64,10 @@ from threadpoolctl import threadpool_limits
 from baselines._validation import check_frequencies, check_zeta
 from baselines.shapers import (
     InfeasibleShaperError,
+    ResultantDiagram,
     Shaper,
-    _merge_impulses,
-    _minimize_slsqp,
+    merge_impulses,
+    minimize_slsqp,
     residual_vibration,
     zv,
     zvd,
@@ -85,6 +86,7 @@ __all__ = [
     "MultiInputVectorDiagram",
     "mi_zv",
     "mi_zvd",
+    "mode_index",
     "multi_input_residual_vibration",
     "multi_input_vector_diagram",
     "scale_by_input_gains",
@@ -162,7 +164,25 @@ def _check_model(model: Any) -> None:
         )
 
 
-def _mode_index(model: ModalModelLike, mode: int | str) -> int:
+def mode_index(model: ModalModelLike, mode: int | str) -> int:
+    """Return the row of ``mode`` in the modal model's arrays.
+
+    Parameters
+    ----------
+    model : ModalModelLike
+        The modal model.
+    mode : int or str
+        A mode index in ``[0, p)`` or one of ``model.mode_names``.
+
+    Raises
+    ------
+    TypeError
+        If ``model`` lacks a modal model's attributes.
+    KeyError
+        For an unknown mode name (the message lists the known ones).
+    ValueError
+        For an index out of range or a value that is neither.
+    """
     _check_model(model)
     p = len(model.frequencies)
     if isinstance(mode, str):
@@ -294,7 +314,7 @@ class MultiInputShaper:
 
     def gains(self, modal_model: ModalModelLike, mode: int | str = 0) -> FloatArray:
         """Gains :math:`b^l_k` of this shaper's inputs (looked up by name) for one mode."""
-        m = _mode_index(modal_model, mode)
+        m = mode_index(modal_model, mode)
         row = np.asarray(modal_model.input_gains, dtype=float)[m]
         return np.array([row[modal_model.input_index(n)] for n in self.input_names])
 
@@ -319,7 +339,7 @@ class MultiInputShaper:
         amps = np.concatenate([g * s.amplitudes for g, s in zip(b, self.shapers, strict=True)])
         times = np.concatenate([s.times for s in self.shapers])
         atol = 1e-12 * max(float(times.max()), 1e-300)
-        a, t = _merge_impulses(amps, times, atol)
+        a, t = merge_impulses(amps, times, atol)
         return Shaper(a, t)
 
     def __repr__(self) -> str:
@@ -370,7 +390,7 @@ def multi_input_residual_vibration(
     ValueError
         If the combined sequence's amplitudes sum to zero (nothing to compare to).
     """
-    m = _mode_index(modal_model, mode)
+    m = mode_index(modal_model, mode)
     w = float(modal_model.frequencies[m]) if omega is None else check_frequencies(omega, "omega")
     z = float(modal_model.damping_ratios[m]) if zeta is None else check_zeta(zeta)
     comb = shaper.combined(modal_model, m)
@@ -433,7 +453,7 @@ class MultiInputVector:
 
 
 @dataclass(frozen=True)
-class MultiInputVectorDiagram:
+class MultiInputVectorDiagram(ResultantDiagram):
     """Vectors of every input's impulses for one mode, and their resultant (seed Sec. III).
 
     Attributes
@@ -456,11 +476,6 @@ class MultiInputVectorDiagram:
     omega: float
     zeta: float
     normalized: bool
-
-    @property
-    def magnitude(self) -> float:
-        """Length of the resultant."""
-        return abs(self.resultant)
 
 
 def multi_input_vector_diagram(
@@ -497,7 +512,7 @@ def multi_input_vector_diagram(
     -------
     MultiInputVectorDiagram
     """
-    m = _mode_index(modal_model, mode)
+    m = mode_index(modal_model, mode)
     try:
         w = float(modal_model.frequencies[m]) if omega is None else float(omega)
     except (TypeError, ValueError):
@@ -600,7 +615,7 @@ def scale_by_input_gains(
         raise TypeError(f"sequences must be a mapping of input name to Shaper, got {sequences!r}")
     if not sequences:
         raise ValueError("sequences must hold at least one input")
-    m = _mode_index(modal_model, mode)
+    m = mode_index(modal_model, mode)
     row = np.asarray(modal_model.input_gains, dtype=float)[m]
     names = tuple(modal_model.input_names)
     prim = next(iter(sequences)) if primary is None else primary
@@ -641,7 +656,7 @@ def _primary_secondary(
     s = modal_model.input_index(secondary)
     if p == s:
         raise ValueError("primary and secondary must be different inputs")
-    m = _mode_index(modal_model, mode)
+    m = mode_index(modal_model, mode)
     row = np.asarray(modal_model.input_gains, dtype=float)[m]
     b_p, b_s = float(row[p]), float(row[s])
     if b_p == 0.0:
@@ -970,7 +985,7 @@ class _Problem:
         ]
         obj_grad = np.zeros(self.nx)
         obj_grad[-1] = 1.0
-        return _minimize_slsqp(
+        return minimize_slsqp(
             lambda x: (x[-1], obj_grad),
             x0,
             jac=True,
@@ -1129,7 +1144,7 @@ def solve_multi_input(
     mode_idx = (
         list(range(len(modal_model.frequencies)))
         if modes is None
-        else [_mode_index(modal_model, m) for m in modes]
+        else [mode_index(modal_model, m) for m in modes]
     )
     if not mode_idx or len(set(mode_idx)) != len(mode_idx):
         raise ValueError(f"modes must list distinct modes, got {modes!r}")
@@ -1404,7 +1419,7 @@ def _shapers_of(
             continue
         j = prob.used.index(i)
         a0, a1 = int(prob.starts[j]), int(prob.starts[j + 1])
-        a, t = _merge_impulses(amps[a0:a1], times[a0:a1], 1e-12 * t_scale)
+        a, t = merge_impulses(amps[a0:a1], times[a0:a1], 1e-12 * t_scale)
         keep = np.abs(a) > 1e-14 * alphas[i]
         if not np.any(keep):
             out[name] = _zero_shaper()

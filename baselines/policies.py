@@ -13,7 +13,7 @@ command at step :math:`n` is
 where :math:`r_s` is the raw reference of source input :math:`s` and
 :math:`S_{d \leftarrow s}` the impulse sequence that carries it to driven input
 :math:`d` (in :math:`d`'s units per unit of :math:`s`), with off-grid impulses
-split between neighbouring samples (:func:`baselines.commands.sample_taps`).
+split between neighbouring samples (:func:`baselines.reference_commands.sample_taps`).
 Single-input shapers route each input's reference to itself; multi-input
 shapers route the primary's reference to the secondary too (seed Sec. IV).
 A driven input with no route follows its own raw reference.
@@ -44,7 +44,7 @@ from __future__ import annotations
 
 import copy
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -52,7 +52,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from baselines import multi_input as mi
-from baselines.commands import sample_taps
+from baselines.reference_commands import sample_taps
 from baselines.shapers import SHAPERS, Shaper, convolve
 
 __all__ = [
@@ -358,8 +358,15 @@ def _multi_input_policy(
     shape: str,
 ) -> ShapedCommandPolicy:
     u = _unwrapped(env)
-    model = u.modal_model()
     primaries = [primary] if isinstance(primary, str) else list(primary)
+    if design == "mi_zvd":  # MI-ZVD drives the primary too (its ZV-limited sequence)
+        missing = [p for p in [*primaries, secondary] if p not in u.actuated]
+        if missing:
+            raise ValueError(
+                f"mi_zvd drives {missing} too; create the env with actuated including "
+                f"{[*primaries, secondary]}"
+            )
+    model = u.modal_model()
     _check_inputs(env, [*primaries, secondary], design)
     if mode is None:
         sec_modes = set(_excited_modes(model, [secondary]))
@@ -372,7 +379,7 @@ def _multi_input_policy(
     build = mi.mi_zv if design == "mi_zv" else mi.mi_zvd
     routes: dict[str, dict[str, Shaper]] = {secondary: {}}
     designs = {}
-    mode_row = mi._mode_index(model, mode)
+    mode_row = mi.mode_index(model, mode)
     for p in primaries:
         if len(primaries) > 1 and model.input_gains[mode_row, model.input_index(p)] == 0.0:
             continue  # this primary does not excite the mode: nothing to cancel
@@ -434,14 +441,6 @@ def mi_zvd_policy(
 
     Both the primary and the secondary must be actuated.
     """
-    u = _unwrapped(env)
-    primaries = [primary] if isinstance(primary, str) else list(primary)
-    missing = [p for p in [*primaries, secondary] if p not in u.actuated]
-    if missing:
-        raise ValueError(
-            f"mi_zvd drives {missing} too; create the env with actuated including "
-            f"{[*primaries, secondary]}"
-        )
     return _multi_input_policy(env, "mi_zvd", primary, secondary, mode, shape)
 
 
@@ -588,15 +587,44 @@ def _by_name(name: str) -> Any:
     return build
 
 
-POLICIES: dict[str, Any] = {
-    "unshaped": unshaped_policy,
-    **{name: _by_name(name) for name in SHAPERS},
+_MULTI_INPUT_BUILDERS: dict[str, Any] = {
     "mi_zv": mi_zv_policy,
     "mi_zvd": mi_zvd_policy,
     "solver": general_solver_policy,
     "robust_slew": robust_slew_policy,
 }
-"""Policy builders by name: ``POLICIES[name](env, **kwargs)``."""
+
+
+class _PolicyBuilders(Mapping[str, Any]):
+    """``unshaped``, one builder per single-input shaper of SHAPERS (live), the multi-input ones."""
+
+    def _table(self) -> dict[str, Any]:
+        return {
+            "unshaped": unshaped_policy,
+            **{name: _by_name(name) for name in SHAPERS},
+            **_MULTI_INPUT_BUILDERS,
+        }
+
+    def __getitem__(self, name: str) -> Any:
+        """Return the builder ``name``."""
+        return self._table()[name]
+
+    def __iter__(self) -> Iterator[str]:
+        """Iterate over the names."""
+        return iter(self._table())
+
+    def __len__(self) -> int:
+        """Return the number of builders."""
+        return len(self._table())
+
+    def __repr__(self) -> str:
+        """List the names."""
+        return f"POLICIES({list(self._table())})"
+
+
+POLICIES: Mapping[str, Any] = _PolicyBuilders()
+"""Policy builders by name: ``POLICIES[name](env, **kwargs)``; the single-input shapers are
+those of :data:`baselines.shapers.SHAPERS` (a shaper registered later is included)."""
 
 
 def make_policy(name: str, env: Any, **kwargs: Any) -> ShapedCommandPolicy:

@@ -56,10 +56,10 @@ import functools
 import math
 import warnings
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import lru_cache
 from types import MappingProxyType
-from typing import Any, TypeVar, overload
+from typing import Any, Literal, TypeVar, overload
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -69,13 +69,20 @@ from threadpoolctl import threadpool_limits
 from baselines._validation import check_fraction, check_frequencies, check_positive, check_zeta
 
 __all__ = [
+    "DEFAULT_EI_VTOL",
     "MAX_CURVE_POINTS",
     "MAX_SI_IMPULSES",
     "SHAPERS",
+    "SHAPER_INPUTS",
+    "SHAPER_METHODS",
+    "SHAPER_TABLE",
     "InfeasibleShaperError",
     "InsensitivityBand",
+    "ResultantDiagram",
     "SensitivityCurve",
     "Shaper",
+    "ShaperFunction",
+    "ShaperInfo",
     "VectorDiagram",
     "cache_clear",
     "convolve",
@@ -85,13 +92,19 @@ __all__ = [
     "get_shaper",
     "insensitivity",
     "insensitivity_band",
+    "merge_impulses",
+    "minimize_slsqp",
     "mzv",
+    "register_shaper",
     "residual_vibration",
     "sensitivity_curve",
+    "shaper_info",
+    "shaper_infos",
     "si",
     "si_band",
     "um_zv",
     "um_zvd",
+    "unregister_shaper",
     "vector_diagram",
     "zv",
     "zvd",
@@ -146,23 +159,75 @@ class InfeasibleShaperError(ValueError):
     """
 
 
-def _minimize_slsqp(fun: Callable[..., Any], x0: FloatArray, **kwargs: Any) -> Any:
+def minimize_slsqp(
+    fun: Callable[..., Any],
+    x0: FloatArray,
+    *,
+    jac: Callable[..., Any] | bool | None = None,
+    bounds: Any = None,
+    constraints: Any = (),
+    options: Mapping[str, Any] | None = None,
+) -> optimize.OptimizeResult:
     """:func:`scipy.optimize.minimize` with SLSQP, silencing its bound-clipping warning.
 
-    Every caller checks the constraints of the returned point itself.
+    The solved designs (here and in :mod:`baselines.multi_input`) use it;
+    every caller checks the constraints of the returned point itself.
+
+    Parameters
+    ----------
+    fun : callable
+        Objective ``fun(x)`` (with ``jac=True``: returning ``(value, gradient)``).
+    x0 : ndarray
+        Starting point.
+    jac : callable or bool, optional
+        Gradient of the objective, or True if ``fun`` returns it.
+    bounds : sequence of (float, float), optional
+        Bounds on each variable.
+    constraints : sequence of dict
+        SLSQP constraints (``{"type": "eq" | "ineq", "fun": ..., "jac": ...}``).
+    options : mapping, optional
+        SLSQP options (``maxiter``, ``ftol``).
+
+    Returns
+    -------
+    scipy.optimize.OptimizeResult
     """
     with warnings.catch_warnings():
         warnings.filterwarnings("ignore", message="Values in x were outside bounds")
-        return optimize.minimize(fun, x0, method="SLSQP", **kwargs)
+        return optimize.minimize(
+            fun,
+            x0,
+            method="SLSQP",
+            jac=jac,
+            bounds=bounds,
+            constraints=constraints,
+            options=None if options is None else dict(options),
+        )
 
 
 # --------------------------------------------------------------------------- Shaper
 
 
-def _merge_impulses(
+def merge_impulses(
     amplitudes: FloatArray, times: FloatArray, atol: float
 ) -> tuple[FloatArray, FloatArray]:
-    """Sort impulses by time and add together those closer than ``atol`` seconds."""
+    """Sort impulses by time and add together those closer than ``atol`` seconds.
+
+    Parameters
+    ----------
+    amplitudes : ndarray, shape (n,)
+        Impulse amplitudes.
+    times : ndarray, shape (n,)
+        Impulse times (s), in any order.
+    atol : float
+        Largest gap (s) between two impulse times that are merged into one
+        (at the earlier time).
+
+    Returns
+    -------
+    amplitudes, times : ndarray
+        The merged impulses, in ascending time.
+    """
     order = np.argsort(times, kind="stable")
     t = times[order]
     a = amplitudes[order]
@@ -191,6 +256,12 @@ def _check_shaper(shaper: Any) -> None:
     """Raise :class:`TypeError` unless ``shaper`` is a :class:`Shaper`."""
     if not isinstance(shaper, Shaper):
         raise TypeError(f"shaper must be a Shaper, got {type(shaper).__name__}")
+
+
+def _check_analysis(shaper: Any, omega: float, zeta: float) -> tuple[float, float]:
+    """Check the arguments of an analysis at one frequency; return ``(omega, zeta)`` as floats."""
+    _check_shaper(shaper)
+    return check_positive(omega, "omega"), check_zeta(zeta)
 
 
 def _check_span(omega: float, shaper: Shaper, name: str = "omega") -> None:
@@ -314,7 +385,7 @@ class Shaper:
         t = np.add.outer(self.times, other.times).ravel()
         a = np.multiply.outer(self.amplitudes, other.amplitudes).ravel()
         atol = _MERGE_RTOL * max(float(t.max()), 1e-300)
-        a, t = _merge_impulses(a, t, atol)
+        a, t = merge_impulses(a, t, atol)
         return Shaper(a, t)
 
     def __mul__(self, other: Shaper) -> Shaper:
@@ -507,9 +578,7 @@ def sensitivity_curve(
     -------
     SensitivityCurve
     """
-    _check_shaper(shaper)
-    w0 = check_positive(omega, "omega")
-    z = check_zeta(zeta)
+    w0, z = _check_analysis(shaper, omega, zeta)
     try:
         lo, hi = (float(v) for v in ratio_range)
     except (TypeError, ValueError):
@@ -584,9 +653,7 @@ def insensitivity_band(
     -------
     InsensitivityBand
     """
-    _check_shaper(shaper)
-    w0 = check_positive(omega, "omega")
-    z = check_zeta(zeta)
+    w0, z = _check_analysis(shaper, omega, zeta)
     v_tol = check_fraction(vtol, "vtol")
     _check_span(w0 * 1002.0, shaper, "omega (times the scan's 1000-fold reach)")
     limit = v_tol * (1.0 + _BAND_RTOL)
@@ -666,8 +733,24 @@ def insensitivity(shaper: Shaper, omega: float, zeta: float = 0.0, vtol: float =
     return insensitivity_band(shaper, omega, zeta, vtol).normalized_width
 
 
+class ResultantDiagram:
+    """A vector diagram summed up by its resultant, whose length is the residual vibration.
+
+    The base of :class:`VectorDiagram` and
+    :class:`baselines.multi_input.MultiInputVectorDiagram` (frozen dataclasses
+    with a ``resultant`` field).
+    """
+
+    resultant: complex
+
+    @property
+    def magnitude(self) -> float:
+        """Length of the resultant: the residual vibration :math:`V` (a fraction if normalized)."""
+        return abs(self.resultant)
+
+
 @dataclass(frozen=True)
-class VectorDiagram:
+class VectorDiagram(ResultantDiagram):
     r"""Vector diagram of a shaper at one frequency (Singhose, Seering & Singer 1994).
 
     Impulse :math:`i` is the vector of signed length
@@ -697,11 +780,6 @@ class VectorDiagram:
     resultant: complex
     omega: float
     zeta: float
-
-    @property
-    def magnitude(self) -> float:
-        """Length of the resultant, the residual vibration :math:`V`."""
-        return abs(self.resultant)
 
     @property
     def resultant_angle(self) -> float:
@@ -736,9 +814,7 @@ def vector_diagram(shaper: Shaper, omega: float, zeta: float = 0.0) -> VectorDia
     >>> abs(d.resultant) < 1e-15
     True
     """
-    _check_shaper(shaper)
-    w = check_positive(omega, "omega")
-    z = check_zeta(zeta)
+    w, z = _check_analysis(shaper, omega, zeta)
     _check_span(w, shaper)
     t = shaper.times
     mags = shaper.amplitudes * np.exp(-z * w * (t[-1] - t))
@@ -1591,7 +1667,7 @@ def _si_polish(
             {"type": "ineq", "fun": lambda y: order @ y, "jac": lambda y: order},
         ]
         bounds = [(0.0, 1.0)] * n + [(max(0.0, t - _SI_STEP_BOX), t + _SI_STEP_BOX) for t in y[n:]]
-        sol = _minimize_slsqp(
+        sol = minimize_slsqp(
             lambda y: y[-1],
             y,
             jac=lambda y: last,
@@ -1647,7 +1723,7 @@ def _si_normalized(
     keep = amps > 1e-12
     keep[0] = True
     # Drop vanishing impulses and merge coincident ones, if V still holds without them.
-    p_amps, p_taus = _merge_impulses(amps[keep], taus[keep], 1e-12 * max(float(taus[-1]), 1.0))
+    p_amps, p_taus = merge_impulses(amps[keep], taus[keep], 1e-12 * max(float(taus[-1]), 1.0))
     p_amps = p_amps / p_amps.sum()
     m = p_amps.size
     pruned = np.concatenate((p_amps, p_taus[1:]))
@@ -1792,22 +1868,294 @@ def si(
 
 ShaperFunction = Callable[..., Shaper]
 
-SHAPERS: Mapping[str, ShaperFunction] = MappingProxyType(
-    {
-        "zv": zv,
-        "zvd": zvd,
-        "zvdd": zvdd,
-        "zvdn": zvdn,
-        "mzv": mzv,
-        "ei": ei,
-        "ei2hump": ei2hump,
-        "ei3hump": ei3hump,
-        "um_zv": um_zv,
-        "um_zvd": um_zvd,
-        "si": si,
-    }
-)
-"""All single-input shaper functions by name; each is called as ``f(omega, zeta, ...)``."""
+DEFAULT_EI_VTOL = 0.005
+"""EI tolerance of the comparison (fraction): 0.5 %, so the EI shapers leave
+well under 1 % of the vibration at their design frequency (EI leaves exactly
+``vtol`` there). The parameter of the EI family's entries in :data:`SHAPER_TABLE`."""
+
+SHAPER_INPUTS = ("single", "multi")
+"""Values of :attr:`ShaperInfo.inputs`."""
+
+SHAPER_METHODS = ("closed form", "closed form when undamped", "solved")
+"""Values of :attr:`ShaperInfo.method`."""
+
+_NAME_CHARS = frozenset("abcdefghijklmnopqrstuvwxyz0123456789_")
+
+
+@dataclass(frozen=True)
+class ShaperInfo:
+    """One entry of the shaper table: a design and what the tools need to know about it.
+
+    The comparison (``crane-shaping compare``), its plots and its reports read
+    these entries (Klipper's ``InputShaperCfg`` in spirit); nothing else lists
+    shaper names.
+
+    Parameters
+    ----------
+    name : str
+        Key of the table and name of the shaper's policy in the comparison:
+        lower-case letters, digits and ``_`` (``"ei2hump"``).
+    design : callable or str
+        The design function, or ``"module:function"`` imported on first use
+        (the multi-input designs, whose modules import this one). A
+        single-input design is called ``design(omega, zeta, **parameters)``
+        with the natural frequency ``omega`` in rad/s and the damping ratio
+        ``zeta``, and returns a :class:`Shaper`; a multi-input design's
+        signature is its module's (e.g.
+        :func:`baselines.multi_input.mi_zv`).
+    label : str
+        Name in reports and plot legends (``"EI2HUMP"``, ``"MI-ZV"``).
+    description : str
+        One line: what the shaper does.
+    inputs : {"single", "multi"}
+        A sequence for one input, or sequences for several inputs that
+        together cancel the vibration.
+    method : {"closed form", "closed form when undamped", "solved"}
+        How the design is computed: in closed form, in closed form without
+        damping and solved numerically with it, or solved numerically
+        (:mod:`scipy.optimize`, cached).
+    parameters : mapping of str to float, optional
+        Keyword arguments the comparison designs it with (e.g. ``{"vtol":
+        0.005}``, a fraction); a single-input design gets them after
+        ``omega`` and ``zeta``.
+    compared : bool, optional
+        Whether the comparison offers it as a policy (default True).
+    benchmark : bool, optional
+        Compared by default on every crane, also where the default comparison
+        is about multi-input designs (the tower crane's): ZV, which MI-ZV
+        mimics (seed Sec. III).
+
+    Raises
+    ------
+    ValueError
+        For a malformed name, an unknown ``inputs`` or ``method``, an empty
+        label or a non-finite parameter.
+    TypeError
+        If ``design`` is neither callable nor a ``"module:function"`` string.
+    """
+
+    name: str
+    design: ShaperFunction | str
+    label: str
+    description: str
+    inputs: Literal["single", "multi"] = "single"
+    method: Literal["closed form", "closed form when undamped", "solved"] = "closed form"
+    parameters: Mapping[str, float] = field(default_factory=dict)
+    compared: bool = True
+    benchmark: bool = False
+
+    def __post_init__(self) -> None:
+        """Check the fields and freeze ``parameters``."""
+        if not (isinstance(self.name, str) and self.name and set(self.name) <= _NAME_CHARS):
+            raise ValueError(
+                f"shaper name must be lower-case letters, digits and '_', got {self.name!r}"
+            )
+        if self.inputs not in SHAPER_INPUTS:
+            raise ValueError(f"inputs must be one of {SHAPER_INPUTS}, got {self.inputs!r}")
+        if self.method not in SHAPER_METHODS:
+            raise ValueError(f"method must be one of {SHAPER_METHODS}, got {self.method!r}")
+        if not (isinstance(self.label, str) and self.label.strip()):
+            raise ValueError(f"label must be a non-empty string, got {self.label!r}")
+        if isinstance(self.design, str):
+            module, _, attr = self.design.partition(":")
+            if not (module and attr):
+                raise TypeError(
+                    f"design must be callable or 'module:function', got {self.design!r}"
+                )
+        elif not callable(self.design):
+            raise TypeError(f"design must be callable or 'module:function', got {self.design!r}")
+        params = {str(k): float(v) for k, v in dict(self.parameters).items()}
+        bad = [k for k, v in params.items() if not math.isfinite(v)]
+        if bad:
+            raise ValueError(f"parameters {bad} of {self.name!r} must be finite")
+        object.__setattr__(self, "parameters", MappingProxyType(params))
+
+    @property
+    def design_function(self) -> ShaperFunction:
+        """The design function (imported on first use if given as ``"module:function"``)."""
+        if not isinstance(self.design, str):
+            return self.design
+        import importlib
+
+        module, _, attr = self.design.partition(":")
+        fn: ShaperFunction = getattr(importlib.import_module(module), attr)
+        return fn
+
+    def parameters_for(self, overrides: Mapping[str, float] | None = None) -> dict[str, float]:
+        """Return the design's keyword arguments: :attr:`parameters`, overridden where given.
+
+        Parameters
+        ----------
+        overrides : mapping of str to float, optional
+            New values; those of parameters the shaper does not have are
+            ignored (``{"vtol": 0.01}`` changes the EI family only).
+        """
+        out = dict(self.parameters)
+        out.update({k: float(v) for k, v in (overrides or {}).items() if k in out})
+        return out
+
+
+_EI = {"vtol": DEFAULT_EI_VTOL}
+
+_TABLE: dict[str, ShaperInfo] = {
+    info.name: info
+    for info in (
+        ShaperInfo("zv", zv, "ZV", "two impulses half a damped period apart: zero vibration at "
+                   "the design frequency [SS90]", benchmark=True),
+        ShaperInfo("zvd", zvd, "ZVD", "three impulses over one period: zero vibration and zero "
+                   "slope at the design frequency [SS90]"),
+        ShaperInfo("zvdd", zvdd, "ZVDD", "four impulses over 1.5 periods: zero vibration, "
+                   "slope and curvature at the design frequency [SS90]"),
+        ShaperInfo("zvdn", zvdn, "ZV-Dn", "n + 2 impulses over (n + 1) / 2 periods: zero "
+                   "vibration and n derivatives (n = 1 is ZVD)", compared=False),
+        ShaperInfo("mzv", mzv, "MZV", "three impulses 3/8 period apart (0, 135, 270 deg): "
+                   "zero vibration, shorter than ZVD [SSS94, SV93]"),
+        ShaperInfo("ei", ei, "EI", "three impulses over one period: vtol left at the design "
+                   "frequency, zero on either side, a wider band under vtol than ZVD's "
+                   "[SSS94, SDS96]",
+                   method="closed form when undamped", parameters=_EI),
+        ShaperInfo("ei2hump", ei2hump, "EI2HUMP", "four impulses over 1.5 periods: two humps "
+                   "of height vtol around the design frequency [SDS96]",
+                   method="closed form when undamped", parameters=_EI),
+        ShaperInfo("ei3hump", ei3hump, "EI3HUMP", "five impulses over two periods: three humps "
+                   "of height vtol around the design frequency [SDS96]",
+                   method="closed form when undamped", parameters=_EI),
+        ShaperInfo("um_zv", um_zv, "UM-ZV", "unity-magnitude impulses +1, -1, +1 over a third "
+                   "of a period: zero vibration, the shortest with unit impulses [SSS97]",
+                   method="closed form when undamped"),
+        ShaperInfo("um_zvd", um_zvd, "UM-ZVD", "unity-magnitude impulses +1, -1, +1, -1, +1: "
+                   "zero vibration and slope at the design frequency [SSS97]", method="solved"),
+        ShaperInfo("si", si, "SI", "the shortest positive shaper under vtol over a given band "
+                   "around the design frequency (a linear program) [SSS96]", method="solved",
+                   compared=False),
+        ShaperInfo("mi_zv", "baselines.multi_input:mi_zv", "MI-ZV", "multi-input ZV: the "
+                   "primary input unshaped, a secondary input cancels its vibration (seed "
+                   "Sec. IV)", inputs="multi"),
+        ShaperInfo("mi_zvd", "baselines.multi_input:mi_zvd", "MI-ZVD", "multi-input ZVD: the "
+                   "primary limited to ZV, the secondary makes the sum ZVD (seed Sec. V)",
+                   inputs="multi"),
+        ShaperInfo("solver", "baselines.multi_input:solve_multi_input",
+                   "general multi-input solver", "the shortest sequences for k inputs and p "
+                   "modes under amplitude bounds", inputs="multi", method="solved"),
+        ShaperInfo("robust_slew", "baselines.slew:slew_compensation", "robust slew", "tower "
+                   "crane: the jib's slew cancels the swing of a base move over a frequency "
+                   "band, on the jib's exact kinematics", inputs="multi", method="solved"),
+    )
+}  # fmt: skip
+
+SHAPER_TABLE: Mapping[str, ShaperInfo] = MappingProxyType(_TABLE)
+"""Every shaper by name, single- and multi-input, in the order of the reports (read-only;
+add one with :func:`register_shaper`)."""
+
+_SINGLE_INPUT: dict[str, ShaperFunction] = {}
+
+SHAPERS: Mapping[str, ShaperFunction] = MappingProxyType(_SINGLE_INPUT)
+"""The single-input shaper functions by name, a read-only view of :data:`SHAPER_TABLE`;
+each is called as ``f(omega, zeta, ...)``."""
+
+
+def _sync_single_input() -> None:
+    _SINGLE_INPUT.clear()
+    _SINGLE_INPUT.update({n: i.design_function for n, i in _TABLE.items() if i.inputs == "single"})
+
+
+_sync_single_input()
+
+
+def register_shaper(info: ShaperInfo, *, replace: bool = False) -> ShaperInfo:
+    """Add a shaper to :data:`SHAPER_TABLE` (and, if single-input, to :data:`SHAPERS`).
+
+    A compared single-input shaper is then offered by the comparison on
+    every crane (``crane-shaping compare --policies NAME``) and joins the
+    planar crane's default comparison. Registration lasts for the process.
+
+    Parameters
+    ----------
+    info : ShaperInfo
+        The entry.
+    replace : bool
+        Replace an entry of the same name instead of raising.
+
+    Returns
+    -------
+    ShaperInfo
+        ``info``.
+
+    Raises
+    ------
+    TypeError
+        If ``info`` is not a :class:`ShaperInfo`.
+    ValueError
+        If the name is taken and ``replace`` is False.
+
+    Examples
+    --------
+    >>> toy = ShaperInfo("toy_zv", zv, "toy ZV", "ZV under another name")
+    >>> _ = register_shaper(toy)
+    >>> get_shaper("toy_zv")(1.0).n_impulses
+    2
+    >>> _ = unregister_shaper("toy_zv")
+    """
+    if not isinstance(info, ShaperInfo):
+        raise TypeError(f"register_shaper takes a ShaperInfo, got {type(info).__name__}")
+    if info.name in _TABLE and not replace:
+        raise ValueError(f"a shaper named {info.name!r} is registered already (replace=True)")
+    _TABLE[info.name] = info
+    _sync_single_input()
+    return info
+
+
+def unregister_shaper(name: str) -> ShaperInfo:
+    """Remove the shaper ``name`` from the table; return its entry.
+
+    Raises
+    ------
+    KeyError
+        For an unknown name; the message lists the known names.
+    """
+    info = shaper_info(name)
+    del _TABLE[info.name]
+    _sync_single_input()
+    return info
+
+
+def _key(name: str) -> str:
+    return str(name).strip().lower().replace("-", "_")
+
+
+def shaper_info(name: str) -> ShaperInfo:
+    """Return the table's entry ``name`` (matched like :func:`get_shaper`).
+
+    Raises
+    ------
+    KeyError
+        For an unknown name; the message lists the known names.
+    """
+    try:
+        return _TABLE[_key(name)]
+    except KeyError:
+        raise KeyError(f"unknown shaper {name!r}; known shapers: {sorted(_TABLE)}") from None
+
+
+def shaper_infos(
+    *, inputs: Literal["single", "multi"] | None = None, compared: bool | None = None
+) -> tuple[ShaperInfo, ...]:
+    """Return the table's entries in order, optionally only those with ``inputs``/``compared``.
+
+    Parameters
+    ----------
+    inputs : {"single", "multi"}, optional
+        Keep the single- or the multi-input shapers.
+    compared : bool, optional
+        Keep the shapers the comparison offers (True) or those it does not.
+    """
+    if inputs is not None and inputs not in SHAPER_INPUTS:
+        raise ValueError(f"inputs must be one of {SHAPER_INPUTS}, got {inputs!r}")
+    return tuple(
+        i
+        for i in _TABLE.values()
+        if (inputs is None or i.inputs == inputs) and (compared is None or i.compared == compared)
+    )
 
 
 def cache_clear() -> None:
@@ -1847,8 +2195,7 @@ def get_shaper(name: str) -> ShaperFunction:
     >>> get_shaper("ZVD")(1.0).n_impulses
     3
     """
-    key = str(name).strip().lower().replace("-", "_")
     try:
-        return SHAPERS[key]
+        return SHAPERS[_key(name)]
     except KeyError:
         raise KeyError(f"unknown shaper {name!r}; known shapers: {sorted(SHAPERS)}") from None

@@ -28,7 +28,7 @@ sequence; the sequence sums to zero (the slew stops) and so does its first
 moment (the jib comes back to its angle); the slew's speed and acceleration
 stay within the given fractions of its drive's limits. The payload's own
 dynamics are those of the linear pendulum, so the figures are checked on the
-nonlinear pymunk model in ``tests/test_slew.py``.
+nonlinear pymunk model in ``tests/baselines/test_slew.py``.
 
 Why it can work with the base unshaped: the slew must carry the
 suspension point back against the base's start (its tangential motion

@@ -1,4 +1,4 @@
-"""Ray sessions and the ``ray`` backend of :func:`baselines.evaluate.evaluate` (the ``ray`` extra).
+"""The Ray backend of the evaluation (the ``ray`` extra), and Ray sessions.
 
 Ray is optional: it is imported only inside these functions, and without it
 they raise an ``ImportError`` naming the extra (``pip install
@@ -7,8 +7,12 @@ they raise an ``ImportError`` naming the extra (``pip install
 ``crane_envs``, ``baselines`` and ``agents`` as the driver (their folder is
 put on the workers' ``PYTHONPATH``), and shuts down what it started.
 :func:`ray_rows` runs the episodes of an evaluation grid as Ray tasks, in
-chunks of consecutive (policy, scenario) jobs, and returns the rows in the
-order of the jobs, so that the table equals the local backend's.
+chunks of consecutive (policy, scenario) jobs, each chunk by
+:func:`baselines.evaluation.rollout.run_jobs` as the local backend does, and
+returns the rows in the order of the jobs, so that the table equals the
+local backend's. :func:`baselines.evaluation.runner.evaluate` (``backend="ray"``)
+is the way in; :func:`ray_session` and :func:`require_ray` also serve the
+Ray Tune sweeps of ``agents.sweep``.
 """
 
 from __future__ import annotations
@@ -18,10 +22,11 @@ import os
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
-if TYPE_CHECKING:  # pragma: no cover
-    from baselines.evaluate import PolicySpec, Scenario
+from baselines.evaluation.registry import PolicySpec
+from baselines.evaluation.rollout import run_jobs
+from baselines.evaluation.scenarios import Scenario
 
 __all__ = ["package_root", "ray_rows", "ray_session", "require_ray"]
 
@@ -44,7 +49,7 @@ def require_ray(what: str = "the ray backend") -> Any:
 
 def package_root() -> Path:
     """Return the folder ``baselines`` is imported from (the repository, if editable)."""
-    return Path(__file__).resolve().parent.parent
+    return Path(__file__).resolve().parents[2]
 
 
 def _local_runtime_env() -> dict[str, Any]:
@@ -96,9 +101,7 @@ def ray_session(address: str | None = None, num_cpus: int | None = None) -> Iter
 
 def _run_chunk(jobs: Sequence[tuple[PolicySpec, Scenario]]) -> list[dict[str, Any]]:
     """Ray task body: the rows of consecutive jobs, as the local backend computes them."""
-    from baselines.evaluate import _run_jobs
-
-    return _run_jobs(jobs)
+    return run_jobs(jobs)
 
 
 def _chunks(n_jobs: int, n_cpus: float, chunk_size: int | None) -> list[tuple[int, int]]:

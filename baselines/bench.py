@@ -1,6 +1,6 @@
 """Timing of the shaper designs, idle and beside a busy process: the load benchmark.
 
-``python -m baselines.bench_shapers [--under-load]`` times every expensive
+``python -m baselines.bench [--under-load]`` times every expensive
 design from scratch (caches cleared), as the comparison builds it: the
 robust slew compensation of the tower crane
 (:func:`baselines.slew.slew_compensation`, realistic and ideal drives), the
@@ -8,7 +8,7 @@ general multi-input solver on the tower (the comparison's ``solver``
 policy) and on a two-input, two-mode problem with amplitude bounds and
 unequal impulse counts, the solved single-input shapers (EI, three-hump EI,
 UM-ZVD, SI), and a short comparison (a few episodes of
-:func:`baselines.evaluate.evaluate`). Each figure is the median of
+:func:`baselines.evaluation.evaluate`). Each figure is the median of
 ``--repeat`` runs.
 
 ``--under-load`` times everything twice in one run: on the machine as it is,
@@ -19,7 +19,7 @@ a design that runs on one core and does not fight for threads gives a ratio
 near 1 (the target is at most 1.5); BLAS or OpenMP threads that spin
 against the busy process make it several times slower.
 
-The output ends with the machine caption (:func:`crane_envs.machine.machine_caption`).
+The output ends with the machine caption (:func:`crane_envs.bench.machine.machine_caption`).
 """
 
 from __future__ import annotations
@@ -62,17 +62,17 @@ def cases() -> list[tuple[str, Callable[[], object]]]:
     import gymnasium as gym
 
     import crane_envs  # noqa: F401  (registers the ids)
-    from baselines import evaluate, shapers, slew
+    from baselines import evaluation, shapers, slew
     from baselines.multi_input import solve_multi_input
     from baselines.policies import robust_slew_policy
 
-    tower_specs = evaluate.tower_policy_specs()
+    tower_specs = evaluation.tower_policy_specs()
     solver = tower_specs["solver"]
 
     def robust_slew(ideal: bool) -> Callable[[], object]:
         def run() -> object:
             slew.slew_compensation.cache_clear()
-            env = gym.make(evaluate.TOWER_ID, actuated=("slew",), ideal_drive=ideal)
+            env = gym.make(evaluation.TOWER_ID, actuated=("slew",), ideal_drive=ideal)
             try:
                 return robust_slew_policy(env)
             finally:
@@ -82,7 +82,7 @@ def cases() -> list[tuple[str, Callable[[], object]]]:
 
     def tower_solver() -> object:
         shapers.cache_clear()
-        env = gym.make(evaluate.TOWER_ID, **dict(solver.env_kwargs))
+        env = gym.make(evaluation.TOWER_ID, **dict(solver.env_kwargs))
         try:
             return solver.build(env)
         finally:
@@ -103,7 +103,7 @@ def cases() -> list[tuple[str, Callable[[], object]]]:
         return run
 
     def short_comparison() -> object:
-        specs, scenarios = evaluate.default_suite(
+        specs, scenarios = evaluation.default_suite(
             policies=["unshaped", "zvd", "ei", "mi_zv", "robust_slew"],
             scenario_sets=["nominal"],
             seeds=1,
@@ -111,7 +111,7 @@ def cases() -> list[tuple[str, Callable[[], object]]]:
         )
         slew.slew_compensation.cache_clear()
         shapers.cache_clear()
-        return evaluate.evaluate(specs, scenarios, progress=False)
+        return evaluation.evaluate(specs, scenarios, progress=False)
 
     return [
         ("robust_slew design (tower, realistic drives)", robust_slew(False)),
@@ -208,7 +208,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     print()
     print(_table(rows))
     print()
-    from crane_envs.machine import machine_caption
+    from crane_envs.bench.machine import machine_caption
 
     print(machine_caption())
     print(f"Run time {time.perf_counter() - t_start:.0f} s.")

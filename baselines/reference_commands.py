@@ -241,22 +241,43 @@ def shape_multi_input(
 # --------------------------------------------------------------------------- references
 
 
-def _n_samples(t_final: float, dt: float) -> int:
+def _grid(t_final: float, dt: float) -> tuple[float, int]:
+    """Return the checked sample period (s) and the number of samples covering ``t_final`` s."""
+    step = check_positive(dt, "dt")
     tf = check_positive(t_final, "t_final")
-    return max(1, math.ceil(tf / dt - 1e-9))
+    return step, max(1, math.ceil(tf / step - 1e-9))
 
 
-def _cell_average(
+def _nonnegative_time(value: float, name: str) -> float:
+    """Return a time ``value`` (s) if it is finite and >= 0, else raise naming ``name``."""
+    if not (math.isfinite(value) and value >= 0.0):
+        raise ValueError(f"{name} must be finite and >= 0 s, got {value!r}")
+    return value
+
+
+def _cell_averages(
     antiderivative: Callable[[FloatArray], FloatArray], n: int, dt: float
-) -> FloatArray:
+) -> SampledCommand:
+    """Sample a command as the cell averages of its ``antiderivative`` over ``n`` steps ``dt``."""
     edges = antiderivative(np.arange(n + 1, dtype=np.float64) * dt)
-    return np.asarray(np.diff(edges) / dt, dtype=float)
+    return SampledCommand(np.asarray(np.diff(edges) / dt, dtype=float), dt)
+
+
+def _ramps(t: FloatArray, t_ramp: float, t_coast: float) -> tuple[FloatArray, FloatArray]:
+    """Time (s) spent by ``t`` in the rising and in the falling ramp of a trapezoid.
+
+    The ramps last ``t_ramp`` each, the first from 0, the second from
+    ``t_ramp + t_coast``; ``up - down`` is the trapezoid of unit slope.
+    """
+    return np.clip(t, 0.0, t_ramp), np.clip(t - t_ramp - t_coast, 0.0, t_ramp)
 
 
 def step_command(
     t_final: float, dt: float, amplitude: float = 1.0, t_step: float = 0.0
 ) -> SampledCommand:
     """Step of ``amplitude`` at ``t_step`` s, sampled over ``[0, t_final)``.
+
+    The reference of the seed's Fig. 1 (a step convolved with a ZV shaper).
 
     Parameters
     ----------
@@ -272,13 +293,12 @@ def step_command(
     Returns
     -------
     SampledCommand
+        Zero before ``t_step``, ``amplitude`` after it.
     """
-    step = check_positive(dt, "dt")
-    n = _n_samples(t_final, step)
-    if not (math.isfinite(t_step) and t_step >= 0.0):
-        raise ValueError(f"t_step must be finite and >= 0 s, got {t_step!r}")
+    step, n = _grid(t_final, dt)
+    t0 = _nonnegative_time(t_step, "t_step")
     a = float(amplitude)
-    return SampledCommand(_cell_average(lambda t: a * np.maximum(t - t_step, 0.0), n, step), step)
+    return _cell_averages(lambda t: a * np.maximum(t - t0, 0.0), n, step)
 
 
 def pulse_command(
@@ -302,14 +322,13 @@ def pulse_command(
     Returns
     -------
     SampledCommand
+        ``amplitude`` over ``[t_start, t_start + width)``, zero elsewhere.
     """
-    step = check_positive(dt, "dt")
-    n = _n_samples(t_final, step)
+    step, n = _grid(t_final, dt)
     w = check_positive(width, "width")
-    if not (math.isfinite(t_start) and t_start >= 0.0):
-        raise ValueError(f"t_start must be finite and >= 0 s, got {t_start!r}")
+    t0 = _nonnegative_time(t_start, "t_start")
     a = float(amplitude)
-    return SampledCommand(_cell_average(lambda t: a * np.clip(t - t_start, 0.0, w), n, step), step)
+    return _cell_averages(lambda t: a * np.clip(t - t0, 0.0, w), n, step)
 
 
 def bang_coast_bang_command(
@@ -343,23 +362,20 @@ def bang_coast_bang_command(
     Returns
     -------
     SampledCommand
+        ``+amplitude`` over the first bang, ``-amplitude`` over the second, zero
+        elsewhere.
     """
-    step = check_positive(dt, "dt")
-    n = _n_samples(t_final, step)
+    step, n = _grid(t_final, dt)
     tb = check_positive(t_bang, "t_bang")
-    if not (math.isfinite(t_coast) and t_coast >= 0.0):
-        raise ValueError(f"t_coast must be finite and >= 0 s, got {t_coast!r}")
-    if not (math.isfinite(t_start) and t_start >= 0.0):
-        raise ValueError(f"t_start must be finite and >= 0 s, got {t_start!r}")
+    tc = _nonnegative_time(t_coast, "t_coast")
+    t0 = _nonnegative_time(t_start, "t_start")
     a = float(amplitude)
 
     def velocity(t: FloatArray) -> FloatArray:
-        s = t - t_start
-        up = np.clip(s, 0.0, tb)
-        down = np.clip(s - tb - t_coast, 0.0, tb)
+        up, down = _ramps(t - t0, tb, tc)
         return np.asarray(a * (up - down), dtype=float)
 
-    return SampledCommand(_cell_average(velocity, n, step), step)
+    return _cell_averages(velocity, n, step)
 
 
 @dataclass(frozen=True)
@@ -392,36 +408,39 @@ class TrapezoidalMove:
         """Total move time in s."""
         return 2.0 * self.t_accel + self.t_coast
 
-    def _sign(self) -> float:
-        return 1.0 if self.distance >= 0.0 else -1.0
+    def _signed_acceleration(self) -> float:
+        """Return the acceleration limit with the sign of the move (units/s^2)."""
+        return (1.0 if self.distance >= 0.0 else -1.0) * self.a_max
 
     def acceleration(self, t: ArrayLike) -> FloatArray:
         """Acceleration at times ``t`` (s): the bang-coast-bang profile."""
         tt = np.asarray(t, dtype=float)
-        a = self._sign() * self.a_max
+        a = self._signed_acceleration()
         t1, t2 = self.t_accel, self.t_accel + self.t_coast
         out = np.where(tt < 0.0, 0.0, np.where(tt < t1, a, np.where(tt < t2, 0.0, -a)))
         return np.asarray(np.where(tt >= self.duration, 0.0, out), dtype=float)
 
     def velocity(self, t: ArrayLike) -> FloatArray:
         """Velocity at times ``t`` (s): the trapezoid."""
-        tt = np.asarray(t, dtype=float)
-        a = self._sign() * self.a_max
-        t1 = self.t_accel
-        up = np.clip(tt, 0.0, t1)
-        down = np.clip(tt - t1 - self.t_coast, 0.0, t1)
-        return np.asarray(a * (up - down), dtype=float)
+        up, down = _ramps(np.asarray(t, dtype=float), self.t_accel, self.t_coast)
+        return np.asarray(self._signed_acceleration() * (up - down), dtype=float)
 
     def position(self, t: ArrayLike) -> FloatArray:
         """Position at times ``t`` (s), from 0 to ``distance``."""
         tt = np.asarray(t, dtype=float)
-        a = self._sign() * self.a_max
+        a = self._signed_acceleration()
         t1 = self.t_accel
-        up = np.clip(tt, 0.0, t1)
-        down = np.clip(tt - t1 - self.t_coast, 0.0, t1)
+        up, down = _ramps(tt, t1, self.t_coast)
         x_up = 0.5 * a * up**2 + a * t1 * np.maximum(tt - t1, 0.0)
         x_down = 0.5 * a * down**2 + a * t1 * np.maximum(tt - self.duration, 0.0)
         return np.asarray(x_up - x_down, dtype=float)
+
+    def _sampled(
+        self, antiderivative: Callable[[FloatArray], FloatArray], dt: float, t_final: float | None
+    ) -> SampledCommand:
+        """Cell averages over ``[0, t_final)`` (default the move time) of a derivative."""
+        step, n = _grid(self.duration if t_final is None else t_final, dt)
+        return _cell_averages(antiderivative, n, step)
 
     def velocity_command(self, dt: float, t_final: float | None = None) -> SampledCommand:
         """Velocity sampled as cell averages over ``[0, t_final)`` (default the move time).
@@ -429,15 +448,11 @@ class TrapezoidalMove:
         A zero-order-hold drive integrating it travels exactly ``distance``
         once ``t_final`` covers the move.
         """
-        step = check_positive(dt, "dt")
-        n = _n_samples(self.duration if t_final is None else t_final, step)
-        return SampledCommand(_cell_average(self.position, n, step), step)
+        return self._sampled(self.position, dt, t_final)
 
     def acceleration_command(self, dt: float, t_final: float | None = None) -> SampledCommand:
         """Acceleration sampled as cell averages over ``[0, t_final)``."""
-        step = check_positive(dt, "dt")
-        n = _n_samples(self.duration if t_final is None else t_final, step)
-        return SampledCommand(_cell_average(self.velocity, n, step), step)
+        return self._sampled(self.velocity, dt, t_final)
 
 
 def trapezoidal_move(distance: float, v_max: float, a_max: float) -> TrapezoidalMove:

@@ -1,0 +1,268 @@
+"""Reports of an evaluation: the tidy table as CSV and JSON, and the markdown summary.
+
+:func:`write_csv` and :func:`write_json` write the table in SI units (rad)
+at full precision, :func:`read_json` reads it back; :func:`summary_markdown`
+reports it per env and scenario set in degrees, with the robustness curve
+(residual swing against the frequency error) and the paired comparisons of
+each policy against the unshaped command
+(:func:`baselines.evaluation.statistics.paired_comparison`).
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from baselines.evaluation.scenarios import SCENARIO_SETS, env_name
+from baselines.evaluation.statistics import paired_comparison, ratio
+from baselines.evaluation.table import UNITS, EvaluationResult, mode_columns
+
+__all__ = [
+    "read_json",
+    "summary_markdown",
+    "write_csv",
+    "write_json",
+]
+
+
+def _csv_value(v: Any) -> Any:
+    if v is None:
+        return ""
+    if isinstance(v, float):
+        return repr(v)
+    return v
+
+
+def write_csv(result: EvaluationResult, path: str | Path) -> Path:
+    """Write the tidy table as CSV (floats at full precision, missing values empty)."""
+    out = Path(path)
+    with out.open("w", newline="", encoding="utf-8") as f:
+        writer = csv.writer(f, lineterminator="\n")
+        writer.writerow(result.columns)
+        for row in result.rows:
+            writer.writerow([_csv_value(row[c]) for c in result.columns])
+    return out
+
+
+def _json_value(v: Any) -> Any:
+    if isinstance(v, float) and not math.isfinite(v):
+        return None
+    if isinstance(v, np.generic):
+        return _json_value(v.item())
+    return v
+
+
+def write_json(result: EvaluationResult, path: str | Path) -> Path:
+    """Write the tidy table as JSON: ``{"columns", "units", "policies", "rows"}``.
+
+    ``rows`` is a list of records; non-finite floats become null.
+    """
+    out = Path(path)
+    doc = {
+        "columns": list(result.columns),
+        "units": {c: UNITS.get(c, "rad" if "swing" in c else "") for c in result.columns},
+        "policies": result.descriptions,
+        "rows": [{c: _json_value(r[c]) for c in result.columns} for r in result.rows],
+    }
+    out.write_text(json.dumps(doc, indent=1) + "\n", encoding="utf-8")
+    return out
+
+
+def read_json(path: str | Path) -> EvaluationResult:
+    """Read a table written by :func:`write_json`."""
+    doc = json.loads(Path(path).read_text(encoding="utf-8"))
+    return EvaluationResult(doc["rows"], doc["columns"], doc.get("policies"))
+
+
+def _deg(x: float) -> float:
+    return math.degrees(x)
+
+
+def _fmt(x: float | None, digits: int = 3) -> str:
+    if x is None or (isinstance(x, float) and math.isnan(x)):
+        return "n/a"
+    if math.isinf(x):
+        return "inf"
+    if x == 0.0:
+        return "0"
+    return f"{x:.{digits}g}"
+
+
+def _mean(result: EvaluationResult, column: str) -> float:
+    v = result.values(column)
+    return float(np.mean(v)) if v.size else math.nan
+
+
+def _table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> list[str]:
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(r) + " |" for r in rows]
+    return lines
+
+
+def summary_markdown(
+    result: EvaluationResult,
+    *,
+    baseline: str = "unshaped",
+    n_boot: int = 2000,
+    seed: int = 0,
+    notes: Sequence[str] = (),
+    title: str = "Input-shaping comparison",
+) -> str:
+    """Markdown report of a table: per env and scenario set, in degrees.
+
+    For each env: the policies, then per scenario set a table of the mean
+    residual swing (deg) per policy and drive, its ratio to ``baseline``'s on
+    the same episodes, the per-mode residuals where the env has several modes
+    (the tower's radial and tangential), the peak swing (deg) and the move
+    time (s); the residual swing against the frequency error (the robustness
+    curve, with the nominal plant at 0 %); and the paired comparisons of
+    each policy against ``baseline`` (mean difference with its bootstrap
+    95 % interval, ratio of means).
+
+    Parameters
+    ----------
+    result : EvaluationResult
+        The table.
+    baseline : str
+        Policy the others are compared with (skipped where absent).
+    n_boot, seed : int
+        Bootstrap resamples and seed of :func:`paired_comparison`.
+    notes : sequence of str
+        Bullet points under the title.
+    title : str
+        Top heading.
+    """
+    lines = [f"# {title}", ""]
+    if notes:
+        lines += [f"- {n}" for n in notes] + [""]
+    for env_id in result.unique("env_id"):
+        env_rows = result.select(env_id=env_id)
+        lines += [f"## {env_name(env_id)}", ""]
+        desc = result.descriptions.get(env_id, {})
+        for p in env_rows.unique("policy"):
+            lines.append(f"- `{p}`: {desc.get(p, '')}".rstrip(": "))
+        lines.append("")
+        modes = mode_columns(env_rows)
+        drives = env_rows.unique("drive")
+        policies = env_rows.unique("policy")
+        for sset in env_rows.unique("scenario_set"):
+            set_rows = env_rows.select(scenario_set=sset)
+            names = ", ".join(set_rows.unique("scenario"))
+            n_seeds = len(set_rows.unique("seed"))
+            lines += [
+                f"### {SCENARIO_SETS[sset].title if sset in SCENARIO_SETS else sset}",
+                "",
+                f"Scenarios: {names}; {n_seeds} seed(s) each. Means over them.",
+                "",
+            ]
+            header = ["policy", "drive", "residual swing (deg)", f"ratio to {baseline}"]
+            header += [c.replace("residual_swing_", "") + " residual (deg)" for c in modes]
+            header += ["peak swing (deg)", "move time (s)"]
+            body = []
+            for d in drives:
+                base = set_rows.select(drive=d, policy=baseline)
+                base_mean = _mean(base, "residual_swing") if len(base) else math.nan
+                for p in policies:
+                    sub = set_rows.select(drive=d, policy=p)
+                    if not len(sub):
+                        continue
+                    res = _mean(sub, "residual_swing")
+                    row = [
+                        f"`{p}`",
+                        d,
+                        _fmt(_deg(res)),
+                        _fmt(ratio(res, base_mean)) if len(base) else "n/a",
+                    ]
+                    row += [_fmt(_deg(_mean(sub, c))) for c in modes]
+                    row += [_fmt(_deg(_mean(sub, "peak_swing"))), f"{_mean(sub, 'move_time'):.2f}"]
+                    body.append(row)
+            lines += [*_table(header, body), ""]
+        if "frequency" in env_rows.unique("scenario_set"):
+            lines += _robustness_table(env_rows, drives, policies)
+        if baseline in policies:
+            lines += _comparison_table(env_rows, drives, policies, baseline, n_boot, seed)
+    return "\n".join(lines).rstrip() + "\n"
+
+
+def _robustness_table(
+    env_rows: EvaluationResult, drives: Sequence[str], policies: Sequence[str]
+) -> list[str]:
+    freq = env_rows.select(scenario_set=("frequency", "nominal"))
+    errors = sorted({float(e) for e in freq.column("frequency_error")})
+    header = ["policy", "drive", *[f"{100 * e:+g} %" for e in errors]]
+    body = []
+    for d in drives:
+        for p in policies:
+            sub = freq.select(drive=d, policy=p)
+            if not len(sub):
+                continue
+            cells = []
+            for e in errors:
+                at = sub.select(frequency_error=e)
+                cells.append(_fmt(_deg(_mean(at, "residual_swing"))) if len(at) else "n/a")
+            body.append([f"`{p}`", d, *cells])
+    return [
+        "### residual swing (deg) against natural-frequency error",
+        "",
+        "Plant frequency = (1 + error) x the nominal model's, by the cable length;"
+        " 0 % is the nominal set.",
+        "",
+        *_table(header, body),
+        "",
+    ]
+
+
+def _comparison_table(
+    env_rows: EvaluationResult,
+    drives: Sequence[str],
+    policies: Sequence[str],
+    baseline: str,
+    n_boot: int,
+    seed: int,
+) -> list[str]:
+    header = [
+        "policy",
+        "drive",
+        "scenario set",
+        "pairs",
+        "mean difference (deg)",
+        "95 % CI (deg)",
+        "ratio of means",
+    ]
+    body = []
+    for d in drives:
+        for sset in env_rows.unique("scenario_set"):
+            sub = env_rows.select(drive=d, scenario_set=sset)
+            for p in policies:
+                if p == baseline or not len(sub.select(policy=p)):
+                    continue
+                try:
+                    c = paired_comparison(sub, p, baseline, n_boot=n_boot, seed=seed)
+                except ValueError:
+                    continue
+                body.append(
+                    [
+                        f"`{p}`",
+                        d,
+                        sset,
+                        str(c.n_pairs),
+                        _fmt(_deg(c.mean_difference)),
+                        f"[{_fmt(_deg(c.ci_low))}, {_fmt(_deg(c.ci_high))}]",
+                        _fmt(c.ratio),
+                    ]
+                )
+    return [
+        f"### paired comparison against `{baseline}` (residual swing)",
+        "",
+        f"Same scenarios and seeds; difference = policy - {baseline}; percentile bootstrap"
+        f" over the pairs ({n_boot} resamples, seed {seed}).",
+        "",
+        *_table(header, body),
+        "",
+    ]
