@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from typing import Any
 
 import numpy as np
-from hypothesis import settings
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 ENV_IDS = (
     "crane_envs/PlanarCrane-v0",
@@ -20,6 +22,19 @@ ENV_IDS = (
 def fuzz_settings(fraction: float = 1.0) -> settings:
     """Return settings running ``fraction`` of the active profile's example count (>= 1)."""
     return settings(max_examples=max(1, round(fraction * settings.default.max_examples)))
+
+
+def fuzz_each_env(fraction: float = 1.0) -> Callable[[Callable[..., None]], Any]:
+    """Decorate a test ``(env_id, data)``: every env of :data:`ENV_IDS`, hypothesis' ``data``.
+
+    Each env runs ``fraction`` of the active profile's example count (:func:`fuzz_settings`).
+    """
+
+    def decorate(test: Callable[..., None]) -> Any:
+        fuzzed = fuzz_settings(fraction)(given(data=st.data())(test))
+        return pytest.mark.parametrize("env_id", ENV_IDS)(fuzzed)
+
+    return decorate
 
 
 def non_finite(value: Any) -> list[str]:

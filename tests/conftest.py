@@ -1,10 +1,10 @@
-"""Shared test configuration: the hypothesis profiles, and the modules they draw from.
+"""Shared test configuration: the hypothesis profiles, the modules they draw from, fixtures.
 
 ``ci`` (the default) runs few examples, derandomized and without the example
 database, so every CI run tries exactly the same inputs; ``thorough`` runs
 many more, randomized, for hunting bugs locally. Choose with the environment
 variable ``HYPOTHESIS_PROFILE`` (``HYPOTHESIS_PROFILE=thorough pytest
-tests/test_fuzz_envs.py``). Tests scale their example counts from the active
+tests/crane_envs/envs/test_fuzz_envs.py``). Tests scale their example counts from the active
 profile through ``tests/_fuzz.py``.
 
 No profile has a deadline: speed is measured by the benchmark commands, never
@@ -24,7 +24,10 @@ from __future__ import annotations
 import importlib
 import os
 import pkgutil
+from collections.abc import Iterator
+from typing import Any
 
+import pytest
 from hypothesis import HealthCheck, settings
 
 PACKAGES = ("crane_envs", "baselines", "agents")
@@ -72,3 +75,14 @@ settings.register_profile(
     suppress_health_check=[HealthCheck.too_slow],
 )
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
+
+
+@pytest.fixture(scope="module")
+def ray_cluster() -> Iterator[Any]:
+    """Yield a local Ray of 2 CPUs for one test module, shut down after it (the ray extra)."""
+    ray = pytest.importorskip("ray")
+    from baselines.evaluation.ray_backend import ray_session
+
+    with ray_session(num_cpus=2):
+        yield ray
+    assert not ray.is_initialized()

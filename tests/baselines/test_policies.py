@@ -7,11 +7,11 @@ import math
 import gymnasium as gym
 import numpy as np
 import pytest
-from _episodes import run
 
 import crane_envs  # noqa: F401
 from baselines import policies as P
 from baselines import shapers as S
+from tests._episodes import run
 
 PLANAR = "crane_envs/PlanarCrane-v0"
 TOWER = "crane_envs/TowerCrane-v0"
@@ -236,7 +236,7 @@ def test_unknown_shape_is_a_clear_error():
 
 
 def _harness(env_kwargs):
-    from baselines import evaluate as ev
+    from baselines import evaluation as ev
 
     specs = [
         ev.PolicySpec(name, lambda env, name=name: P.make_policy(name, env), env_id=PLANAR)

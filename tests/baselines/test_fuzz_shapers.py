@@ -13,16 +13,17 @@ that no example runs an optimizer for seconds.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import numpy as np
 import pytest
-from _fuzz import fuzz_settings
 from hypothesis import given
 from hypothesis import strategies as st
 
 from baselines import multi_input, shapers
 from baselines.shapers import Shaper
 from crane_envs.modal import ModalModel
+from tests._fuzz import fuzz_settings
 
 ERRORS = (ValueError, TypeError)
 ANYTHING = st.one_of(
@@ -50,14 +51,20 @@ def check_shaper(s: Shaper, dc_gain: float | None = 1.0) -> None:
         assert s.dc_gain == pytest.approx(dc_gain, abs=1e-9), s
 
 
+def check_design(design: Callable[[], Shaper], dc_gain: float | None = 1.0) -> Shaper | None:
+    """Run ``design``: a clear error gives None, a shaper must pass :func:`check_shaper`."""
+    try:
+        s = design()
+    except ERRORS:
+        return None
+    check_shaper(s, dc_gain)
+    return s
+
+
 @fuzz_settings(5)
 @given(name=st.sampled_from(CLOSED_FORM), omega=ANYTHING, zeta=ANYTHING)
 def test_closed_form_shapers_return_a_finite_shaper_or_a_clear_error(name, omega, zeta):
-    try:
-        s = shapers.get_shaper(name)(omega, zeta)
-    except ERRORS:
-        return
-    check_shaper(s)
+    check_design(lambda: shapers.get_shaper(name)(omega, zeta))
 
 
 @fuzz_settings(1.5)
@@ -67,11 +74,9 @@ def test_closed_form_shapers_return_a_finite_shaper_or_a_clear_error(name, omega
     zeta=st.floats(0.0, 0.3) | st.floats(0.9, 1.0) | ANYTHING,
 )
 def test_solved_shapers_return_a_finite_shaper_or_a_clear_error(name, omega, zeta):
-    try:
-        s = shapers.get_shaper(name)(omega, zeta)
-    except ERRORS:
+    s = check_design(lambda: shapers.get_shaper(name)(omega, zeta))
+    if s is None:
         return
-    check_shaper(s)
     w = float(omega)
     if 1e-3 <= w <= 1e3:  # a returned shaper does what it says at its design point
         assert shapers.residual_vibration(s, w, float(zeta)) < 0.06
@@ -80,21 +85,13 @@ def test_solved_shapers_return_a_finite_shaper_or_a_clear_error(name, omega, zet
 @fuzz_settings(2)
 @given(omega=st.floats(0.01, 100.0) | ANYTHING, vtol=ANYTHING | st.floats(0.0, 1.0))
 def test_ei_tolerance_is_checked(omega, vtol):
-    try:
-        s = shapers.ei(omega, 0.0, vtol)
-    except ERRORS:
-        return
-    check_shaper(s)
+    check_design(lambda: shapers.ei(omega, 0.0, vtol))
 
 
 @fuzz_settings(2)
 @given(n=st.integers(-3, 1100) | ANYTHING, omega=st.floats(0.1, 10.0) | st.floats(1e-310, 1e-300))
 def test_zvdn_takes_a_bounded_integer_number_of_derivatives(n, omega):
-    try:
-        s = shapers.zvdn(omega, 0.0, n)
-    except ERRORS:
-        return
-    check_shaper(s)
+    check_design(lambda: shapers.zvdn(omega, 0.0, n))
 
 
 @fuzz_settings(0.25)
@@ -104,11 +101,7 @@ def test_zvdn_takes_a_bounded_integer_number_of_derivatives(n, omega):
     max_impulses=st.integers(-1, 4) | st.integers(shapers.MAX_SI_IMPULSES + 1) | NOT_AN_INTEGER,
 )
 def test_si_returns_a_finite_shaper_or_a_clear_error(omega, insensitivity, max_impulses):
-    try:
-        s = shapers.si(omega, 0.0, 0.05, insensitivity, max_impulses=max_impulses)
-    except ERRORS:
-        return
-    check_shaper(s)
+    check_design(lambda: shapers.si(omega, 0.0, 0.05, insensitivity, max_impulses=max_impulses))
 
 
 def shaper_values() -> st.SearchStrategy[Shaper]:
@@ -163,21 +156,13 @@ def test_insensitivity_is_finite_or_a_clear_error(shaper, omega, vtol):
 @fuzz_settings(4)
 @given(amplitudes=ANYTHING | st.lists(ANYTHING, max_size=3), times=ANYTHING | st.lists(ANYTHING))
 def test_shaper_construction_is_valid_or_a_clear_error(amplitudes, times):
-    try:
-        s = Shaper(amplitudes, times)
-    except ERRORS:
-        return
-    check_shaper(s, dc_gain=None)
+    check_design(lambda: Shaper(amplitudes, times), dc_gain=None)
 
 
 @fuzz_settings(2)
 @given(shaper=shaper_values(), factor=ANYTHING | st.floats(-1e308, 1e308))
 def test_scaling_is_finite_or_a_clear_error(shaper, factor):
-    try:
-        s = shaper.scaled(factor)
-    except ERRORS:
-        return
-    check_shaper(s, dc_gain=None)
+    check_design(lambda: shaper.scaled(factor), dc_gain=None)
 
 
 # --------------------------------------------------------------------------- multi-input

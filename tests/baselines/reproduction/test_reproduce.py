@@ -17,8 +17,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from baselines import reproduce as R
-from baselines.commands import shape_samples
+from baselines import reproduction as R
+from baselines.reference_commands import shape_samples
 from baselines.shapers import Shaper, residual_vibration, zv, zvd
 
 ACCEPTANCE = {
@@ -200,7 +200,7 @@ def test_bad_options_exit_with_status_2():
 
 def test_the_readme_table_is_the_commands_when_the_readme_has_the_section(result):
     res, _ = result
-    readme = Path(__file__).resolve().parents[1] / "README.md"
+    readme = Path(__file__).resolve().parents[3] / "README.md"
     text = readme.read_text(encoding="utf-8")
     if "## Reproducing the paper" not in text:
         pytest.skip("README has no 'Reproducing the paper' section yet")

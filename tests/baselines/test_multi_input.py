@@ -428,12 +428,13 @@ def test_general_solver_rejects_bad_arguments(kwargs, match):
 # --------------------------------------------------------------------------- layering
 
 
-def test_baselines_imports_no_gymnasium_pymunk_torch_or_matplotlib():
+def test_baselines_imports_no_pymunk_torch_or_matplotlib():
+    # gymnasium and crane_envs are allowed: the shaper library's argument checks
+    # live in crane_envs.checks (one implementation for every layer).
     code = (
         "import sys, baselines, baselines.shapers, baselines.multi_input, "
-        "baselines.commands, baselines.plots, baselines.bench_shapers\n"
-        "bad = [m for m in ('gymnasium', 'pymunk', 'torch', 'matplotlib', 'crane_envs') "
-        "if m in sys.modules]\n"
+        "baselines.reference_commands, baselines.plots, baselines.bench\n"
+        "bad = [m for m in ('pymunk', 'torch', 'matplotlib') if m in sys.modules]\n"
         "print(','.join(bad))"
     )
     out = subprocess.run(

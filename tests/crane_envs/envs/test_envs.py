@@ -1,7 +1,9 @@
-"""Every crane env: API conformance, determinism, bad input, metrics, rendering.
+"""Every env: API conformance, determinism, bad input, metrics, rendering.
 
-Planar-specific checks (linear theory of an unshaped move) are at the end;
-the tower's are in test_tower_env.py.
+The cranes and the seed's two benchmark models alike. Planar-specific
+checks (linear theory of an unshaped move) are at the end; the tower's are
+in test_tower_env.py, the benchmark models' physics in
+test_two_mass_beam_envs.py.
 """
 
 from __future__ import annotations
@@ -17,11 +19,15 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 import crane_envs  # noqa: F401
+from crane_envs.envs.beam import BeamSpringMassEnv
 from crane_envs.envs.planar import PlanarCraneEnv
 from crane_envs.envs.tower import TowerCraneEnv
+from crane_envs.envs.two_mass import TwoMassSpringDamperEnv
 
 ENV_ID = "crane_envs/PlanarCrane-v0"
 TOWER_ID = "crane_envs/TowerCrane-v0"
+TWO = "crane_envs/TwoMassSpringDamper-v0"
+BEAM = "crane_envs/BeamSpringMass-v0"
 PLANAR_OPTIONS = [
     {},
     {"hoist": True, "actuated": ("trolley", "hoist")},
@@ -47,9 +53,20 @@ TOWER_OPTIONS = [
     {"drive_time_constant": 0.1},
     {"actuated": ("hoist",), "hoist_distance": (0.1, 0.5)},
 ]
+SPRING_CASES = [
+    (TWO, {}),
+    (TWO, {"actuated": ("u1", "u2")}),
+    (TWO, {"u2_on": "M2", "damping": 0.5, "mass2": 2.0}),
+    (BEAM, {}),
+    (BEAM, {"ideal_drive": True, "actuated": ("x1", "theta")}),
+    (BEAM, {"drive_time_constant": 0.05, "damping": 0.3, "actuated": ("x1",)}),
+]
 CASES = [(ENV_ID, o) for o in PLANAR_OPTIONS] + [(TOWER_ID, o) for o in TOWER_OPTIONS]
+CASES += SPRING_CASES
 BOTH = [ENV_ID, TOWER_ID]
-# Warnings the checkers may raise that are expected for this env, and why.
+ALL = [ENV_ID, TOWER_ID, TWO, BEAM]
+CLASSES = [PlanarCraneEnv, TowerCraneEnv, TwoMassSpringDamperEnv, BeamSpringMassEnv]
+# Warnings the checkers may raise that are expected for these envs, and why.
 ALLOWED_WARNINGS = (
     # The observation box is unbounded: swing rates have no physical bound
     # short of the swing limit, and a false finite bound would be worse than
@@ -84,7 +101,7 @@ def test_sb3_env_checker_passes(env_id, kwargs):
     assert not bad, bad
 
 
-def rollout(env, seed: int, n: int = 300):
+def rollout(env, seed: int, n: int = 400):
     obs, _ = env.reset(seed=seed)
     env.action_space.seed(seed)
     out = [obs]
@@ -103,6 +120,7 @@ def rollout(env, seed: int, n: int = 300):
         (ENV_ID, {"double_pendulum": True, "hoist": True}),
         (TOWER_ID, {}),
         (TOWER_ID, TOWER_OPTIONS[2]),
+        *SPRING_CASES,
     ],
 )
 def test_same_seed_same_trajectory_bit_identical(env_id, kwargs):
@@ -113,23 +131,26 @@ def test_same_seed_same_trajectory_bit_identical(env_id, kwargs):
     assert a.shape != c.shape or a.tobytes() != c.tobytes()
 
 
-@pytest.mark.parametrize("env_id", BOTH)
+@pytest.mark.parametrize("env_id", ALL)
 def test_reset_rebuilds_the_world_so_an_episode_replays_exactly(env_id):
     env = gym.make(env_id)
-    first = rollout(env, seed=7, n=120)
-    second = rollout(env, seed=7, n=120)
+    first = rollout(env, seed=7, n=150)
+    second = rollout(env, seed=7, n=150)
     assert first.tobytes() == second.tobytes()
 
 
-@pytest.mark.parametrize("env_id", BOTH)
+@pytest.mark.parametrize("env_id", ALL)
 def test_env_pickles_mid_episode_and_runs_async(env_id):
     env = gym.make(env_id).unwrapped
     env.reset(seed=0)
     for _ in range(37):
         env.step(env.action_space.sample())
     clone = pickle.loads(pickle.dumps(env))
-    action = env.action_space.sample()
-    assert clone.step(action)[0].tobytes() == env.step(action)[0].tobytes()
+    for _ in range(20):
+        action = env.action_space.sample()
+        a, b = clone.step(action), env.step(action)
+        assert a[0].tobytes() == b[0].tobytes()
+        assert a[1] == b[1]
     vec = gym.make_vec(env_id, num_envs=2, vectorization_mode="async")
     try:
         obs, _ = vec.reset(seed=0)
@@ -141,7 +162,7 @@ def test_env_pickles_mid_episode_and_runs_async(env_id):
         vec.close()
 
 
-@pytest.mark.parametrize("env_id", BOTH)
+@pytest.mark.parametrize("env_id", ALL)
 @pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])
 def test_non_finite_action_raises_and_leaves_the_state_unchanged(env_id, bad):
     env, twin = gym.make(env_id).unwrapped, gym.make(env_id).unwrapped
@@ -198,63 +219,101 @@ def test_wrong_action_shape_is_a_clear_error(env_id):
         env.step(np.zeros(2, np.float32))
 
 
-@pytest.mark.parametrize(
-    "kwargs, name",
-    [
-        ({"cable_length": 0.0}, "cable_length"),
-        ({"cable_length": -1.0}, "cable_length"),
-        ({"payload_mass": 0.0}, "payload_mass"),
-        ({"physics_dt": 0.0}, "physics_dt"),
-        ({"physics_dt": -0.002}, "physics_dt"),
-        ({"control_dt": 0.0}, "control_dt"),
-        ({"control_dt": 0.005}, "control_dt"),
-        ({"damping_ratio": 1.0}, "damping_ratio"),
-        ({"damping_ratio": -0.1}, "damping_ratio"),
-        ({"hook_mass": 0.0, "double_pendulum": True}, "hook_mass"),
-        ({"max_speed": 0.0}, "max_speed"),
-        ({"actuated": ("slew",)}, "actuated"),
-        ({"reward_weights": {"swnig": 1.0}}, "reward_weights"),
-        ({"move_distance": (1.0, 9.0)}, "move_distance"),
-    ],
-)
-def test_invalid_arguments_name_the_argument(kwargs, name):
-    with pytest.raises(ValueError, match=name):
-        gym.make(ENV_ID, **kwargs)
+INVALID_ARGUMENTS = {
+    ENV_ID: {
+        "cable_length": (0.0, -1.0),
+        "payload_mass": (0.0,),
+        "physics_dt": (0.0, -0.002),
+        "control_dt": (0.0, 0.005),
+        "damping_ratio": (1.0, -0.1),
+        "max_speed": (0.0,),
+        "actuated": (("slew",),),
+        "reward_weights": ({"swnig": 1.0},),
+        "move_distance": ((1.0, 9.0),),
+    },
+    TOWER_ID: {
+        "cable_length": (0.0, 5.0),
+        "payload_mass": (-1.0,),
+        "physics_dt": (0.0,),
+        "damping_ratio": (1.5,),
+        "trolley_radius": (3.0,),
+        "slew_angle": (float("nan"),),
+        "base_direction": ("sideways",),
+        "base_distance": ((1.0, 8.0),),
+        "slew_max_speed": (0.0,),
+        "actuated": (("jib",),),
+        "radius_limits": ((1.0, 0.5),),
+    },
+    TWO: {
+        "mass1": (0.0,),
+        "mass2": (-1.0,),
+        "stiffness": (float("nan"),),
+        "damping": (-0.1, 100.0),  # 100 N s/m: above critical
+        "rest_length": (0.0,),
+        "u2_on": ("M3",),
+        "max_force": (0.0,),
+        "max_speed": (0.0,),
+        "physics_dt": (0.0,),
+        "control_dt": (0.0015,),
+        "actuated": (("u3",),),
+        "move_distance": ((1.0, 20.0),),
+        "track_limits": ((1.0, -1.0),),
+        "reward_weights": ({"swnig": 1.0},),
+    },
+    BEAM: {
+        "beam_length": (0.0,),
+        "mass": (-1.0,),
+        "stiffness": (0.0,),
+        "damping": (float("inf"),),
+        "rest_length": (-1.0,),
+        "max_speed": (0.0,),
+        "theta_max_acceleration": (0.0,),
+        "theta_limits": ((0.1, 0.5),),
+        "actuated": (("slew",),),
+        "move_distance": ((0.5, 0.2),),
+        "rail_limits": ((1.0, 1.0),),
+        "episode_duration": (0.0,),
+    },
+}
+"""Invalid values of each env's arguments: the error names the argument."""
 
 
 @pytest.mark.parametrize(
-    "kwargs, name",
+    "env_id, kwargs, name",
     [
-        ({"cable_length": 0.0}, "cable_length"),
-        ({"cable_length": 5.0}, "cable_length"),
-        ({"payload_mass": -1.0}, "payload_mass"),
-        ({"physics_dt": 0.0}, "physics_dt"),
-        ({"damping_ratio": 1.5}, "damping_ratio"),
-        ({"trolley_radius": 3.0}, "trolley_radius"),
-        ({"slew_angle": float("nan")}, "slew_angle"),
-        ({"base_direction": "sideways"}, "base_direction"),
-        ({"base_distance": (1.0, 8.0)}, "base_distance"),
-        ({"slew_max_speed": 0.0}, "max_speed"),
-        ({"actuated": ("jib",)}, "actuated"),
-        ({"radius_limits": (1.0, 0.5)}, "radius_limits"),
-    ],
+        (env_id, {name: value}, name)
+        for env_id, arguments in INVALID_ARGUMENTS.items()
+        for name, values in arguments.items()
+        for value in values
+    ]
+    + [(ENV_ID, {"hook_mass": 0.0, "double_pendulum": True}, "hook_mass")],
 )
-def test_tower_invalid_arguments_name_the_argument(kwargs, name):
+def test_invalid_arguments_name_the_argument(env_id, kwargs, name):
     with pytest.raises(ValueError, match=name):
-        gym.make(TOWER_ID, **kwargs)
+        gym.make(env_id, **kwargs)
 
 
-@pytest.mark.parametrize("env_id", BOTH)
-def test_unknown_keyword_is_a_type_error(env_id):
-    with pytest.raises(TypeError, match="cable_lenght"):
-        gym.make(env_id, cable_lenght=1.0)
+@pytest.mark.parametrize(
+    "env_id, typo",
+    [(ENV_ID, "cable_lenght"), (TOWER_ID, "cable_lenght"), (TWO, "stifness"), (BEAM, "stifness")],
+)
+def test_unknown_keyword_is_a_type_error(env_id, typo):
+    with pytest.raises(TypeError, match=typo):
+        gym.make(env_id, **{typo: 1.0})
 
 
-@pytest.mark.parametrize("env_id", BOTH)
+@pytest.mark.parametrize("env_id", ALL)
 def test_unknown_reset_option_is_rejected(env_id):
     env = gym.make(env_id).unwrapped
     with pytest.raises(ValueError, match="distnace"):
         env.reset(seed=0, options={"distnace": 1.0})
+
+
+@pytest.mark.parametrize("env_id", [ENV_ID, TWO, BEAM])
+def test_a_non_finite_distance_option_is_rejected(env_id):
+    env = gym.make(env_id).unwrapped
+    with pytest.raises(ValueError, match="distance"):
+        env.reset(seed=0, options={"distance": float("nan")})
 
 
 @pytest.mark.parametrize(
@@ -268,22 +327,25 @@ def test_unknown_reset_option_is_rejected(env_id):
         ),
         (TOWER_ID, {"actuated": ("base_x", "base_y", "slew", "trolley", "hoist")}, 50_000),
         (TOWER_ID, {}, 50_000),
+        (TWO, {"actuated": ("u1", "u2")}, 6000),
+        (BEAM, {"actuated": ("x1", "theta")}, 6000),
     ],
 )
 def test_extreme_random_actions_never_give_a_non_finite_observation(env_id, kwargs, steps):
-    """10^5 steps per env with actions far outside the box."""
+    """Up to 10^5 steps per env with actions far outside the box."""
     env = gym.make(env_id, **kwargs).unwrapped
     rng = np.random.default_rng(0)
     env.reset(seed=0)
     n_act = env.action_space.shape[0]
+    reasons = set()
     for _ in range(steps):
         action = rng.choice([-1e9, -1.0, 0.0, 1.0, 1e9], size=n_act).astype(np.float32)
-        obs, reward, terminated, truncated, _info = env.step(action)
-        assert math.isfinite(reward)
+        obs, reward, terminated, truncated, info = env.step(action)
+        assert math.isfinite(reward) and np.all(np.isfinite(obs))
         if terminated or truncated:
-            assert np.all(np.isfinite(obs))
+            reasons.add(info.get("termination_reason"))
             env.reset()
-    assert np.all(np.isfinite(obs))
+    assert reasons  # episodes did end, by a limit or the time limit
 
 
 def test_swing_past_90_degrees_terminates_with_a_reason():
@@ -372,7 +434,7 @@ def test_reward_terms_follow_the_env_cards_formula(env_class):
     assert terms["swing"] < 0.0 and terms["position"] < 0.0
 
 
-@pytest.mark.parametrize("env_class", [PlanarCraneEnv, TowerCraneEnv])
+@pytest.mark.parametrize("env_class", CLASSES)
 def test_env_card_has_the_fixed_sections(env_class):
     doc = env_class.__doc__
     for heading in (
@@ -388,9 +450,18 @@ def test_env_card_has_the_fixed_sections(env_class):
         assert f"## {heading}" in doc, heading
 
 
-@pytest.mark.parametrize("env_id", BOTH)
-def test_rgb_array_rendering_returns_an_image_and_does_not_change_physics(env_id):
-    pytest.importorskip("pygame")
+@pytest.mark.parametrize(
+    "env_id, shape",
+    [
+        (ENV_ID, (400, 600, 3)),
+        (TOWER_ID, (400, 600, 3)),
+        (TWO, (200, 600, 3)),
+        (BEAM, (200, 600, 3)),
+    ],
+)
+def test_rgb_array_rendering_returns_an_image_and_does_not_change_physics(env_id, shape):
+    if env_id in BOTH:
+        pytest.importorskip("pygame")  # the spring envs draw with numpy alone
     env = gym.make(env_id, render_mode="rgb_array").unwrapped
     plain = gym.make(env_id).unwrapped
     env.reset(seed=0)
@@ -400,7 +471,7 @@ def test_rgb_array_rendering_returns_an_image_and_does_not_change_physics(env_id
         img = env.render()
         b = plain.step(np.array([0.8], np.float32))[0]
         assert a.tobytes() == b.tobytes()
-    assert img.shape == (400, 600, 3) and img.dtype == np.uint8
+    assert img.shape == shape and img.dtype == np.uint8
     assert img.std() > 0  # something was drawn
     env.close()
 

@@ -8,16 +8,17 @@ import sys
 
 import pytest
 
-from baselines import distributed
-from baselines import evaluate as ev
+from baselines import evaluation as ev
 from baselines.cli import main
+from baselines.evaluation import ray_backend
+from baselines.evaluation.rollout import jobs, run_jobs
 from baselines.policies import make_policy
 
 
 def test_without_ray_the_error_names_the_extra(monkeypatch):
     monkeypatch.setitem(sys.modules, "ray", None)  # import ray now raises ImportError
     with pytest.raises(ImportError, match=r'pip install "crane-shaping\[ray\]"'):
-        distributed.require_ray()
+        ray_backend.require_ray()
     specs = [ev.planar_policy_specs()["unshaped"]]
     scenarios = ev.nominal_scenarios(ev.PLANAR_ID, 1)
     with pytest.raises(ImportError, match=r"crane-shaping\[ray\]"):
@@ -31,19 +32,17 @@ def test_unknown_backend_is_refused():
 
 def test_importing_the_harness_does_not_import_ray():
     code = (
-        "import sys, baselines.evaluate, baselines.distributed, baselines.cli;"
+        "import sys, baselines.evaluation, baselines.evaluation.ray_backend, baselines.cli;"
         "print('ray' in sys.modules)"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"
 
 
-@pytest.fixture(scope="module")
-def ray_cluster():
-    pytest.importorskip("ray")
-    with distributed.ray_session(num_cpus=2) as ray:
-        yield ray
-    assert not ray.is_initialized()
+def test_ray_workers_get_the_folder_the_packages_are_imported_from():
+    root = ray_backend.package_root()
+    assert (root / "baselines" / "evaluation" / "ray_backend.py").is_file()
+    assert (root / "crane_envs").is_dir()
 
 
 def _grid():
@@ -79,14 +78,17 @@ def test_ray_and_local_backends_give_identical_tables(ray_cluster, tmp_path):
 
 def test_ray_rows_do_not_depend_on_the_chunking(ray_cluster):
     specs, scenarios = _grid()
-    jobs = list(ev._jobs(specs[:2], scenarios[:6]))
-    expected = ev._run_jobs(jobs)
+    grid = list(jobs(specs[:2], scenarios[:6]))
+    expected = run_jobs(grid)
     done = []
-    assert distributed.ray_rows(jobs, chunk_size=1, on_done=done.append) == expected
-    assert done == [1] * len(jobs)
-    assert distributed.ray_rows(jobs, chunk_size=len(jobs)) == expected
+    assert ray_backend.ray_rows(grid, chunk_size=1, on_done=done.append) == expected
+    assert done == [1] * len(grid)
+    assert ray_backend.ray_rows(grid, chunk_size=len(grid)) == expected
     with pytest.raises(ValueError, match="chunk_size"):
-        distributed.ray_rows(jobs, chunk_size=0)
+        ray_backend.ray_rows(grid, chunk_size=0)
+    # the one public way in: evaluate(..., backend="ray", chunk_size=...)
+    table = ev.evaluate(specs[:2], scenarios[:6], progress=False, backend="ray", chunk_size=1)
+    assert table.rows == ev.EvaluationResult(expected).rows
 
 
 def test_compare_command_with_the_ray_backend_writes_the_same_files(ray_cluster, tmp_path):

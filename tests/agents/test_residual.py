@@ -10,7 +10,7 @@ import pytest
 
 import crane_envs  # noqa: F401
 from agents.residual import ResidualCommand, ResidualShaping, build_base_policy
-from baselines.evaluate import policy_specs, rollout
+from baselines.evaluation import policy_specs, rollout
 
 PLANAR = "crane_envs/PlanarCrane-v0"
 TOWER = "crane_envs/TowerCrane-v0"

@@ -74,7 +74,7 @@ def test_entry_point_passes_other_errors_through():
 
 
 def test_the_machine_caption_names_the_cpu_the_blas_and_the_versions():
-    from crane_envs.machine import machine_caption, usable_cpus
+    from crane_envs.bench.machine import machine_caption, usable_cpus
 
     caption = machine_caption()
     assert caption.startswith("Machine: ") and "logical CPUs" in caption

@@ -23,13 +23,13 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 import pytest
-from _fuzz import ENV_IDS, fuzz_settings, non_finite
 from hypothesis import assume, given
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
 import crane_envs  # noqa: F401
 from crane_envs.wrappers import DomainRandomization
+from tests._fuzz import ENV_IDS, fuzz_each_env, fuzz_settings, non_finite
 
 PLANAR, TOWER, TWO_MASS, BEAM = ENV_IDS
 NAN, INF = math.nan, math.inf
@@ -226,6 +226,37 @@ def actuated_subset(inputs: tuple[str, ...]) -> st.SearchStrategy[tuple[str, ...
     )
 
 
+def span(high: float) -> st.SearchStrategy[tuple[float, float]]:
+    """Draw a ``(low, high)`` range within ``[0, high]`` (move distances, m or rad)."""
+    return st.tuples(unit(0.0, high), unit(0.0, high)).map(lambda p: tuple(sorted(p)))
+
+
+def crane_plant(max_length: float) -> st.SearchStrategy[dict]:
+    """Draw the nominal plant every crane env takes (cable up to ``max_length`` m)."""
+    return st.fixed_dictionaries(
+        {
+            "cable_length": unit(0.3, max_length),
+            "payload_mass": unit(0.05, 50.0),
+            "damping_ratio": unit(0.0, 0.95),
+        }
+    )
+
+
+DRIVES = st.fixed_dictionaries(
+    {"drive_time_constant": unit(0.0, 2.0), "ideal_drive": st.booleans()}
+)
+"""The arguments every drive of an env takes (``DrivenEnvArgs``)."""
+
+
+def episode(
+    max_duration: float, physics_dts: tuple[float, ...], max_substeps: int
+) -> st.SearchStrategy[dict]:
+    """``episode_duration`` (s, up to ``max_duration``) and the :func:`timing`."""
+    return st.tuples(unit(0.05, max_duration), timing(physics_dts, max_substeps)).map(
+        lambda p: {"episode_duration": p[0], **p[1]}
+    )
+
+
 @st.composite
 def planar_config(draw: st.DrawFn) -> dict[str, Any]:
     hoist, double, two = draw(st.booleans()), draw(st.booleans()), draw(st.booleans())
@@ -235,23 +266,19 @@ def planar_config(draw: st.DrawFn) -> dict[str, Any]:
         "double_pendulum": double,
         "two_drives": two,
         "actuated": draw(actuated_subset(inputs)),
-        "cable_length": draw(unit(0.3, 3.0)),
-        "payload_mass": draw(unit(0.05, 50.0)),
-        "damping_ratio": draw(unit(0.0, 0.95)),
+        **draw(crane_plant(3.0)),
         "hook_mass": draw(unit(0.05, 5.0)),
         "rigging_length": draw(unit(0.05, 2.0)),
         "max_speed": draw(unit(0.05, 3.0)),
         "max_acceleration": draw(unit(0.05, 20.0) | st.just(INF)),
-        "drive_time_constant": draw(unit(0.0, 2.0)),
-        "ideal_drive": draw(st.booleans()),
+        **draw(DRIVES),
         "hoist_max_speed": draw(unit(0.05, 1.0)),
         "hoist_max_acceleration": draw(unit(0.05, 5.0)),
-        "move_distance": tuple(sorted(draw(st.tuples(unit(0.0, 5.5), unit(0.0, 5.5))))),
-        "hoist_distance": tuple(sorted(draw(st.tuples(unit(0.0, 1.0), unit(0.0, 1.0))))),
-        "episode_duration": draw(unit(0.05, 40.0)),
+        "move_distance": draw(span(5.5)),
+        "hoist_distance": draw(span(1.0)),
         "settle_tolerance": draw(unit(1e-4, 0.2)),
         "reward_weights": {"swing": draw(unit(0.0, 10.0)), "effort": draw(unit(0.0, 10.0))},
-        **draw(timing((0.001, 0.002, 0.004), 20)),
+        **draw(episode(40.0, (0.001, 0.002, 0.004), 20)),
     }
 
 
@@ -260,26 +287,22 @@ def tower_config(draw: st.DrawFn) -> dict[str, Any]:
     inputs = ("base_x", "base_y", "slew", "trolley", "hoist")
     return {
         "actuated": draw(actuated_subset(inputs)),
-        "cable_length": draw(unit(0.3, 2.5)),
-        "payload_mass": draw(unit(0.05, 50.0)),
-        "damping_ratio": draw(unit(0.0, 0.95)),
+        **draw(crane_plant(2.5)),
         "trolley_radius": draw(unit(0.2, 1.5)),
         "slew_angle": draw(unit(-10.0, 10.0)),
         "base_direction": draw(st.sampled_from(["perpendicular", "random"]) | unit(-4.0, 4.0)),
-        "base_distance": tuple(sorted(draw(st.tuples(unit(0.0, 5.5), unit(0.0, 5.5))))),
-        "slew_distance": tuple(sorted(draw(st.tuples(unit(0.0, 3.0), unit(0.0, 3.0))))),
-        "trolley_distance": tuple(sorted(draw(st.tuples(unit(0.0, 1.0), unit(0.0, 1.0))))),
-        "hoist_distance": tuple(sorted(draw(st.tuples(unit(0.0, 1.0), unit(0.0, 1.0))))),
+        "base_distance": draw(span(5.5)),
+        "slew_distance": draw(span(3.0)),
+        "trolley_distance": draw(span(1.0)),
+        "hoist_distance": draw(span(1.0)),
         "base_max_speed": draw(unit(0.05, 1.0)),
         "base_max_acceleration": draw(unit(0.05, 3.0)),
         "slew_max_speed": draw(unit(0.05, 1.0)),
         "slew_max_acceleration": draw(unit(0.05, 3.0)),
         "trolley_max_speed": draw(unit(0.05, 1.0)),
         "hoist_max_speed": draw(unit(0.05, 1.0)),
-        "ideal_drive": draw(st.booleans()),
-        "drive_time_constant": draw(unit(0.0, 2.0)),
-        "episode_duration": draw(unit(0.05, 40.0)),
-        **draw(timing((0.005, 0.01, 0.02), 4)),
+        **draw(DRIVES),
+        **draw(episode(40.0, (0.005, 0.01, 0.02), 4)),
     }
 
 
@@ -298,9 +321,8 @@ def two_mass_config(draw: st.DrawFn) -> dict[str, Any]:
         "actuated": draw(actuated_subset(("u1", "u2"))),
         "max_force": draw(unit(0.1, 50.0)),
         "max_speed": draw(unit(0.05, 5.0)),
-        "move_distance": tuple(sorted(draw(st.tuples(unit(0.0, 2.0), unit(0.0, 2.0))))),
-        "episode_duration": draw(unit(0.05, 20.0)),
-        **draw(timing((0.0005, 0.001, 0.002), 20)),
+        "move_distance": draw(span(2.0)),
+        **draw(episode(20.0, (0.0005, 0.001, 0.002), 20)),
     }
 
 
@@ -320,12 +342,10 @@ def beam_config(draw: st.DrawFn) -> dict[str, Any]:
         "max_acceleration": draw(unit(0.05, 20.0)),
         "theta_max_speed": draw(unit(0.05, 3.0)),
         "theta_max_acceleration": draw(unit(0.05, 20.0)),
-        "drive_time_constant": draw(unit(0.0, 2.0)),
-        "ideal_drive": draw(st.booleans()),
+        **draw(DRIVES),
         "theta_limits": (lo, hi),
-        "move_distance": tuple(sorted(draw(st.tuples(unit(0.0, 5.0), unit(0.0, 5.0))))),
-        "episode_duration": draw(unit(0.05, 20.0)),
-        **draw(timing((0.0005, 0.001, 0.002), 20)),
+        "move_distance": draw(span(5.0)),
+        **draw(episode(20.0, (0.0005, 0.001, 0.002), 20)),
     }
 
 
@@ -343,9 +363,7 @@ def check_step(result: tuple) -> None:
     assert not non_finite(info), (non_finite(info), info)
 
 
-@pytest.mark.parametrize("env_id", ENV_IDS)
-@fuzz_settings(1.5)
-@given(data=st.data())
+@fuzz_each_env(1.5)
 def test_a_valid_configuration_builds_resets_and_steps(env_id, data):
     kwargs = data.draw(CONFIGS[env_id], label="kwargs")
     env = gym.make(env_id, **kwargs)
@@ -368,52 +386,44 @@ def test_a_valid_configuration_builds_resets_and_steps(env_id, data):
 
 # --------------------------------------------------------------------------- reset options
 
+
+def some_of(strategies: dict[str, st.SearchStrategy]) -> st.SearchStrategy:
+    """Return dictionaries holding any subset of the keys, each drawn from its strategy."""
+    return st.fixed_dictionaries({}, optional=strategies)
+
+
+def spring_options(reach: float) -> tuple[dict[str, Any], st.SearchStrategy]:
+    """Return a spring env's kwargs (none) and options: ``distance`` within ``±reach`` m, ..."""
+    deflection = st.tuples(unit(-0.99, 0.99), unit(-5.0, 5.0))
+    return {}, some_of({"distance": unit(-reach, reach), "deflection": deflection})
+
+
 VALID_OPTIONS = {
     PLANAR: (
         {"hoist": True, "double_pendulum": True},
-        st.fixed_dictionaries(
-            {},
-            optional={
+        some_of(
+            {
                 "distance": unit(-5.9, 5.9),
                 "hoist_distance": unit(-0.7, 2.0),
                 "swing": st.lists(unit(-1.5, 1.5), min_size=4, max_size=4),
-            },
+            }
         ),
     ),
     TOWER: (
         {},
-        st.fixed_dictionaries(
-            {},
-            optional={
+        some_of(
+            {
                 "base_distance": unit(-5.9, 5.9),
                 "base_direction": unit(-10.0, 10.0),
                 "slew_distance": unit(-10.0, 10.0),
                 "trolley_distance": unit(-0.6, 0.7),
                 "hoist_distance": unit(-0.9, 1.2),
                 "swing": st.lists(unit(-0.5, 0.5), min_size=4, max_size=4),
-            },
+            }
         ),
     ),
-    TWO_MASS: (
-        {},
-        st.fixed_dictionaries(
-            {},
-            optional={
-                "distance": unit(-2.3, 2.3),
-                "deflection": st.tuples(unit(-0.99, 0.99), unit(-5.0, 5.0)),
-            },
-        ),
-    ),
-    BEAM: (
-        {},
-        st.fixed_dictionaries(
-            {},
-            optional={
-                "distance": unit(-9.9, 9.9),
-                "deflection": st.tuples(unit(-0.99, 0.99), unit(-5.0, 5.0)),
-            },
-        ),
-    ),
+    TWO_MASS: spring_options(2.3),
+    BEAM: spring_options(9.9),
 }
 """Env kwargs and valid ``reset`` options of each env."""
 
@@ -448,9 +458,7 @@ INVALID_OPTIONS = {
 """Option values of the right type that break the option's rule."""
 
 
-@pytest.mark.parametrize("env_id", ENV_IDS)
-@fuzz_settings(1.5)
-@given(data=st.data())
+@fuzz_each_env(1.5)
 def test_valid_reset_options_start_a_finite_episode(env_id, data):
     kwargs, options = VALID_OPTIONS[env_id]
     opts = data.draw(options, label="options")
@@ -464,9 +472,7 @@ def test_valid_reset_options_start_a_finite_episode(env_id, data):
             break
 
 
-@pytest.mark.parametrize("env_id", ENV_IDS)
-@fuzz_settings(1.5)
-@given(data=st.data())
+@fuzz_each_env(1.5)
 def test_an_invalid_reset_option_is_an_error_naming_it_and_a_later_reset_is_clean(env_id, data):
     kwargs, _ = VALID_OPTIONS[env_id]
     key = data.draw(st.sampled_from(sorted(INVALID_OPTIONS[env_id])), label="key")
@@ -550,9 +556,7 @@ def same_step(a: tuple, b: tuple, ignore_clipping: bool = False) -> None:
     assert info_a == info_b
 
 
-@pytest.mark.parametrize("env_id", ENV_IDS)
-@fuzz_settings(2)
-@given(data=st.data())
+@fuzz_each_env(2)
 def test_finite_actions_are_clipped_and_never_give_non_finite_values(env_id, data):
     n = len(MULTI_INPUT[env_id]["actuated"])
     env, twin = twin_envs(env_id, data.draw(st.integers(0, 1000), label="seed"), [])
@@ -566,9 +570,7 @@ def test_finite_actions_are_clipped_and_never_give_non_finite_values(env_id, dat
             break
 
 
-@pytest.mark.parametrize("env_id", ENV_IDS)
-@fuzz_settings(2)
-@given(data=st.data())
+@fuzz_each_env(2)
 def test_a_bad_action_raises_and_leaves_the_state_exactly_as_it_was(env_id, data):
     n = len(MULTI_INPUT[env_id]["actuated"])
     warmup = [np.full(n, v, np.float32) for v in data.draw(st.lists(unit(-1, 1), max_size=5))]

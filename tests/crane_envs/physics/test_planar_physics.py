@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pymunk
 import pytest
 
 from crane_envs.physics import reference as ref
@@ -169,15 +170,14 @@ def hoist_profile(l0: float, speed: float, accel: float, t_end: float):
     return length, [ramp, t_end, t_end + ramp]
 
 
-@pytest.mark.parametrize("damping", [0.0, 0.05])
-def test_hoisting_move_matches_reference(damping):
-    cfg = PlanarCraneConfig(hoist=True, damping_ratio=damping)  # hoist 0.2 m/s, 0.5 m/s^2
-    model = PlanarCraneModel(cfg)
-    t, theta = run(
-        model, lambda t: [0.5 if t < 2.0 - 1e-9 else 0.0, 0.2 if t < 3.0 - 1e-9 else 0.0], 20.0
-    )
+def hoisting_move_reference(t, hoist_end: float, damping: float = 0.0):
+    """Return the reference swing at times ``t`` (s) and the cable-length profile.
+
+    A 1 m cable; the trolley moves at 0.5 m/s for 2 s, the hoist at 0.2 m/s
+    until ``hoist_end`` (s).
+    """
     acc, b1 = trapezoid_acceleration(0.5, 1.0, 2.0)
-    length, b2 = hoist_profile(1.0, 0.2, 0.5, 3.0)
+    length, b2 = hoist_profile(1.0, 0.2, 0.5, hoist_end)
     sol = ref.simulate_pendulum(
         (0.0, 20.0),
         0.0,
@@ -188,6 +188,17 @@ def test_hoisting_move_matches_reference(damping):
         breakpoints=sorted(b1 + b2),
         t_eval=t,
     )
+    return sol, length
+
+
+@pytest.mark.parametrize("damping", [0.0, 0.05])
+def test_hoisting_move_matches_reference(damping):
+    cfg = PlanarCraneConfig(hoist=True, damping_ratio=damping)  # hoist 0.2 m/s, 0.5 m/s^2
+    model = PlanarCraneModel(cfg)
+    t, theta = run(
+        model, lambda t: [0.5 if t < 2.0 - 1e-9 else 0.0, 0.2 if t < 3.0 - 1e-9 else 0.0], 20.0
+    )
+    sol, length = hoisting_move_reference(t, 3.0, damping)
     report(f"trolley move while hoisting 0.2 m/s, zeta = {damping}", theta, sol.theta)
     assert model.cable_length == pytest.approx(length(20.0)[0], abs=1e-9)
 
@@ -271,29 +282,71 @@ def test_double_pendulum_damping_ratio_per_mode(mode):
     assert log_decrement_damping(theta) == pytest.approx(0.05, rel=0.02)
 
 
+def public_api_swing(cfg: PlanarCraneConfig, accels: list[float], swing: tuple[float, ...]):
+    """Simulate the same crane through pymunk's public API (Space, Body, PinJoint).
+
+    The trolley's acceleration of each substep ``accels`` is given (m/s^2);
+    the inertial force and the single pendulum's damping are written here
+    again from the model's equations. Returns the cable angle after each
+    substep (rad).
+    """
+    space = pymunk.Space()
+    space.gravity = (0.0, -cfg.gravity)
+    n_links = 2 if cfg.double_pendulum else 1
+    space.iterations = 1 if n_links == 1 else 10
+    lengths = [cfg.cable_length, cfg.rigging_length][:n_links]
+    masses = [cfg.hook_mass, cfg.payload_mass] if n_links == 2 else [cfg.payload_mass]
+    angles, rates = swing[:n_links], swing[n_links:]
+    bodies, parent = [], space.static_body
+    px = py = vx = vy = 0.0
+    for th, om, ln, m in zip(angles, rates, lengths, masses, strict=True):
+        px, py = px + ln * math.sin(th), py - ln * math.cos(th)
+        vx, vy = vx + ln * om * math.cos(th), vy + ln * om * math.sin(th)
+        body = pymunk.Body(m, pymunk.moment_for_circle(m, 0.0, 0.05))
+        body.position, body.velocity = (px, py), (vx, vy)
+        joint = pymunk.PinJoint(parent, body, (0.0, 0.0), (0.0, 0.0))
+        joint.error_bias = 0.0
+        joint.distance = ln
+        space.add(body, joint)
+        bodies.append(body)
+        parent = body
+    out = []
+    for a in accels:
+        for body, m in zip(bodies, masses, strict=True):
+            fx, fy = -m * a, 0.0
+            if cfg.damping_ratio > 0.0 and n_links == 1:
+                (x, y), (u, w) = body.position, body.velocity
+                r2 = x * x + y * y
+                c = 2.0 * cfg.damping_ratio * math.sqrt(cfg.gravity / math.sqrt(r2))
+                f = -c * m * (x * w - y * u) / r2
+                fx, fy = fx - y * f, x * f
+            body.force = (fx, fy)
+        space.step(cfg.physics_dt)
+        x, y = bodies[0].position
+        out.append(math.atan2(x, -y))
+    return out
+
+
 @pytest.mark.parametrize(
     "options",
-    [
-        {},
-        {"damping_ratio": 0.05},
-        {"hoist": True},
-        {"double_pendulum": True, "damping_ratio": 0.03},
-        {"two_drives": True},
-        {"trolley": DriveSpec(0.5, 1.0, ideal=True)},
-    ],
+    [{}, {"damping_ratio": 0.05}, {"double_pendulum": True}, {"cable_length": 2.5}],
 )
-def test_fast_path_is_bit_identical_to_public_api(options):
+def test_the_compiled_step_is_bit_identical_to_pymunks_public_api(options):
+    # the kernel writes the bodies in Chipmunk's memory and calls cpSpaceStep itself;
+    # pymunk's own objects stepped through its public API must give the same bits
     cfg = PlanarCraneConfig(**options)
-    fast = PlanarCraneModel(cfg, 0.0, None)
-    slow = PlanarCraneModel(cfg, 0.0, None, public_api=True)
-    rng = np.random.default_rng(0)
-    for _ in range(200):
-        cmd = rng.uniform(-1, 1, len(cfg.input_names)).tolist()
-        for m in (fast, slow):
-            m.set_commands(cmd)
-            m.step(SUBSTEPS)
-        assert fast.link_state() == slow.link_state()
-        assert fast.payload_position() == slow.payload_position()
+    swing = (0.2, -0.1, 0.0, 0.3) if cfg.double_pendulum else (0.2, 0.1)
+    model = PlanarCraneModel(cfg, 0.0, swing)
+    angles, accels = [], []
+    for k in range(150):
+        model.set_commands([0.5 if k < 60 else -0.2])
+        for _ in range(10):
+            model.step(1)
+            accels.append(model.suspension_acceleration)
+            angles.append(model.link_state()[0][0])
+    reference = public_api_swing(cfg, accels, swing)
+    assert max(abs(a) for a in accels) == pytest.approx(1.0)  # the drive ramped (1 m/s^2)
+    assert [float.hex(a) for a in angles] == [float.hex(b) for b in reference]
 
 
 def test_bridge_and_trolley_excite_the_swing_identically():
@@ -373,17 +426,7 @@ def test_hoisting_error_shrinks_with_the_physics_step():
             model.step(substeps)
             t.append(round((k + 1) * CONTROL_DT, 9))
             theta.append(model.link_state()[0][0])
-        acc, b1 = trapezoid_acceleration(0.5, 1.0, 2.0)
-        length, b2 = hoist_profile(1.0, 0.2, 0.5, 8.0)
-        sol = ref.simulate_pendulum(
-            (0.0, 20.0),
-            0.0,
-            0.0,
-            cable_length=length,
-            suspension_acceleration=acc,
-            breakpoints=sorted(b1 + b2),
-            t_eval=np.array(t),
-        )
+        sol, _ = hoisting_move_reference(np.array(t), 8.0)
         errors.append(np.max(np.abs(np.array(theta) - sol.theta)) / np.max(np.abs(sol.theta)))
     print("hoisting error at dt = 4, 2, 1 ms: " + ", ".join(f"{100 * e:.3f} %" for e in errors))
     assert 0.4 < errors[1] / errors[0] < 0.6
@@ -391,9 +434,13 @@ def test_hoisting_error_shrinks_with_the_physics_step():
 
 
 def test_closed_form_damping_matrix_equals_the_modal_construction():
-    from crane_envs.physics.planar import _double_pendulum_damping, _double_pendulum_modes
+    from crane_envs.physics.planar import double_pendulum_damping, modal_damping_matrix
 
     cfg = PlanarCraneConfig(double_pendulum=True, damping_ratio=0.07, hook_mass=0.4)
     for length in (0.5, 1.0, 2.2):
-        closed = np.array(_double_pendulum_damping(cfg, length)).reshape(2, 2)
-        np.testing.assert_allclose(closed, _double_pendulum_modes(cfg, length)[3], rtol=1e-10)
+        closed = double_pendulum_damping(
+            length, cfg.rigging_length, cfg.hook_mass, cfg.payload_mass, cfg.gravity, 0.07
+        )
+        np.testing.assert_allclose(
+            np.array(closed).reshape(2, 2), modal_damping_matrix(cfg, length), rtol=1e-10
+        )

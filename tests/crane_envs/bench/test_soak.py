@@ -1,15 +1,15 @@
-"""Soak: many steps of every env with random and extreme actions (``crane_envs.soak``).
+"""Soak: many steps of every env with random and extreme actions (``crane_envs.bench.soak``).
 
 The default run soaks each env for a few episodes with the Python heap
 traced; ``pytest -m slow`` runs the full 10^6 steps per env of
-``python -m crane_envs.soak --steps 1000000``.
+``python -m crane_envs.bench.soak --steps 1000000``.
 """
 
 from __future__ import annotations
 
 import pytest
 
-from crane_envs import soak
+from crane_envs.bench import soak
 
 MIB = 1024 * 1024
 

@@ -13,9 +13,9 @@ import pickle
 import gymnasium as gym
 import numpy as np
 import pytest
-from _fuzz import ENV_IDS
 
 from crane_envs.wrappers import DomainRandomization
+from tests._fuzz import ENV_IDS
 
 ENVS = {
     **{env_id: (lambda env_id=env_id: gym.make(env_id)) for env_id in ENV_IDS},

@@ -9,6 +9,7 @@ compared with what the integrated equations produce.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import numpy as np
 import pytest
@@ -198,6 +199,24 @@ def test_constant_trolley_acceleration_settles_at_tilt() -> None:
     assert np.min(sol.theta) < -math.atan(accel / G)
 
 
+def pulse_response(
+    theta0: float, length: float, accel: Callable[[float], float], t_pulse: float, t: np.ndarray
+) -> PendulumSolution:
+    """Return the swing from rest at ``theta0`` (rad) under a trolley pulse ending at ``t_pulse``.
+
+    Output at the times ``t`` (s, from 0); the pulse's end is a breakpoint.
+    """
+    return simulate_pendulum(
+        (0.0, float(t[-1])),
+        theta0,
+        0.0,
+        cable_length=length,
+        suspension_acceleration=accel,
+        breakpoints=[t_pulse],
+        t_eval=t,
+    )
+
+
 @pytest.mark.parametrize("closed_right", [False, True])
 def test_acceleration_pulse_matches_linear_closed_form(closed_right: bool) -> None:
     # theta'' + w^2 theta = -a_s / l; a pulse of tiny amplitude keeps it linear.
@@ -210,15 +229,7 @@ def test_acceleration_pulse_matches_linear_closed_form(closed_right: bool) -> No
 
     omega = math.sqrt(G / length)
     t = np.linspace(0.0, 10.0, 1001)
-    sol = simulate_pendulum(
-        (0.0, 10.0),
-        0.0,
-        0.0,
-        cable_length=length,
-        suspension_acceleration=pulse,
-        breakpoints=[t_pulse],
-        t_eval=t,
-    )
+    sol = pulse_response(0.0, length, pulse, t_pulse, t)
     static = accel / G
     th_p = -static * (1 - math.cos(omega * t_pulse))
     thd_p = -static * omega * math.sin(omega * t_pulse)
@@ -429,15 +440,7 @@ def test_double_pendulum_light_payload_reduces_to_single_pendulum() -> None:
         breakpoints=[t_pulse],
         t_eval=t,
     )
-    single = simulate_pendulum(
-        (0.0, 6.0),
-        0.2,
-        0.0,
-        cable_length=L1,
-        suspension_acceleration=accel,
-        breakpoints=[t_pulse],
-        t_eval=t,
-    )
+    single = pulse_response(0.2, L1, accel, t_pulse, t)
     np.testing.assert_allclose(double.theta1, single.theta, atol=1e-7)
 
 

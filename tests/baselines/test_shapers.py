@@ -687,8 +687,8 @@ def test_convolution_multiplies_residuals(w1, w2, probe, zeta):
 def test_docstring_examples_run():
     import doctest
 
-    from baselines import commands, multi_input
+    from baselines import multi_input, reference_commands
 
-    for module in (shapers, multi_input, commands):
+    for module in (shapers, multi_input, reference_commands):
         result = doctest.testmod(module)
         assert result.attempted > 0 and result.failed == 0, module.__name__

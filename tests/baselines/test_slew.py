@@ -12,12 +12,12 @@ import math
 import gymnasium as gym
 import numpy as np
 import pytest
-from _episodes import run
 
 import crane_envs  # noqa: F401  (registers the envs)
-from baselines import evaluate as ev
+from baselines import evaluation as ev
 from baselines.policies import mi_zv_policy, robust_slew_policy
 from baselines.slew import slew_compensation
+from tests._episodes import run
 
 TOWER = "crane_envs/TowerCrane-v0"
 W0 = math.sqrt(9.81 / 1.245)  # the default tower crane's swing frequency (rad/s)

@@ -2,9 +2,11 @@
 
 The reference is gymnasium's own ``SyncVectorEnv`` over the single envs (the
 same ids through ``gymnasium.make``), which runs the single envs' code and
-gymnasium's autoreset and info layout, independently of the batched models:
-for the same seeds every observation, reward, flag and info must be
-identical, bit for bit, across autoresets.
+gymnasium's autoreset and info layout: for the same seeds every observation,
+reward, flag and info must be identical, bit for bit, across autoresets. The
+physics is one compiled kernel per model for both (a single env steps a batch
+of one), so what this checks is the vector env's own layer: its batching of
+observations, rewards, autoresets, seeds and infos.
 """
 
 from __future__ import annotations
@@ -21,14 +23,9 @@ from gymnasium.utils.env_checker import data_equivalence
 from gymnasium.vector import AutoresetMode
 
 import crane_envs  # noqa: F401
-from crane_envs.envs import tower as tower_envs
 from crane_envs.envs.planar import PlanarCraneVectorEnv
 from crane_envs.envs.tower import TowerCraneVectorEnv
-from crane_envs.physics import jit
-from crane_envs.physics import planar as planar_physics
-from crane_envs.physics import tower as tower_physics
-from crane_envs.physics.drives import Drive, DriveBatch, DriveSpec
-from crane_envs.physics.planar import acos_array, atan2_array
+from crane_envs.physics.jit import jit
 
 PLANAR = "crane_envs/PlanarCrane-v0"
 TOWER = "crane_envs/TowerCrane-v0"
@@ -131,48 +128,6 @@ def run_both(env_id, kwargs, seed, steps, low=-1.5, high=1.5, options=None):
     return ends, reasons
 
 
-@pytest.fixture(params=["numpy", "python", "numba"])
-def loop_path(request, monkeypatch):
-    """Run the tower vector env's per-crane loops as numpy calls, by Python or compiled.
-
-    ``numpy``: the path without the fast extra (:func:`jit.numpy_only`);
-    ``python``: the loops numba would compile, interpreted (with ``math``'s
-    functions), so their logic is checked on any machine; ``numba``: the
-    compiled loops (skipped without numba). Yields the names of the loops the
-    ``python`` path ran.
-    """
-    ran: set[str] = set()
-    if request.param == "numpy":
-        with jit.numpy_only():
-            yield ran
-        assert not ran
-        return
-    if request.param == "python":
-        maths = {"sqrt": math.sqrt, "atan2": math.atan2}
-
-        def interpreted(loop, formulas):
-            def run(*args):
-                ran.add(loop.__name__)
-                return loop(*args)
-
-            return run
-
-        monkeypatch.setattr(jit, "available", lambda: True)
-        monkeypatch.setattr(jit, "_compile", interpreted)
-        monkeypatch.setattr(jit, "math_function", maths.__getitem__)
-        yield ran
-        assert "_swing_loop" in ran  # (the substep's loop only where no drive jumps)
-        return
-    if not jit.available():
-        pytest.skip("numba is not installed (the fast extra)")
-    yield ran
-    for loop, formulas in [
-        (tower_physics._smooth_loop, tower_physics._LOOP_FORMULAS),
-        (tower_envs._swing_loop, tower_envs._SWING_FORMULAS),
-    ]:
-        assert jit.compiled(loop, formulas).signatures  # compiled: run in this process
-
-
 @pytest.mark.parametrize("seed", [0, 11])
 @pytest.mark.parametrize("env_id, kwargs", [c for c in CASES if c[0] == PLANAR])
 def test_native_vector_env_matches_single_envs_exactly_across_autoresets(env_id, kwargs, seed):
@@ -182,12 +137,9 @@ def test_native_vector_env_matches_single_envs_exactly_across_autoresets(env_id,
 
 @pytest.mark.parametrize("seed", [0, 11])
 @pytest.mark.parametrize("kwargs", [c[1] for c in CASES if c[0] == TOWER])
-def test_tower_vector_env_matches_single_envs_exactly_on_every_path(loop_path, kwargs, seed):
+def test_tower_vector_env_matches_single_envs_exactly(kwargs, seed):
     ends, _ = run_both(TOWER, kwargs, seed, 45)
     assert ends >= N
-    if loop_path and not kwargs.get("ideal_drive") and "drive_time_constant" not in kwargs:
-        # (an ideal or lagged drive's profile counts as a jump: the masked substeps)
-        assert "_smooth_loop" in loop_path
 
 
 def test_planar_rail_end_terminations_match_the_single_envs():
@@ -196,7 +148,7 @@ def test_planar_rail_end_terminations_match_the_single_envs():
     assert "rail_end" in reasons
 
 
-def test_tower_swing_limit_terminations_match_the_single_envs(loop_path):
+def test_tower_swing_limit_terminations_match_the_single_envs():
     # a payload started near the cable's reach, whipped by fast slewing
     kwargs = {"episode_duration": 2.0, "slew_max_speed": 2.0, "slew_max_acceleration": 20.0}
     options = {"swing": (0.0, 1.1, 0.0, 3.0)}
@@ -358,123 +310,26 @@ def test_reset_mask_resets_only_those_envs():
         vec.reset(options={"reset_mask": [True, False, True]})
 
 
-@pytest.mark.parametrize(
-    "spec, lower, upper",
-    [
-        (DriveSpec(0.5, 1.0), -math.inf, math.inf),
-        (DriveSpec(0.5, 1.0), -0.05, 0.05),  # end stops
-        (DriveSpec(0.5, 1.0, ideal=True), -0.05, 0.05),
-        (DriveSpec(0.5, 1.0, time_constant=0.05), -0.05, 0.05),
-        (DriveSpec(0.5, math.inf), -math.inf, math.inf),
-    ],
-)
-@pytest.mark.parametrize("substeps", [1, 10])
-@pytest.mark.parametrize("skip_still", [False, True])
-def test_drive_batch_follows_drive_exactly(spec, lower, upper, substeps, skip_still):
-    # positions and velocities bit for bit (signed zeros too); with skip_still the model
-    # skips Drive.profile for a drive still and commanded still, as TowerCraneModel.step does
-    rng = np.random.default_rng(7)
-    n, dt = 6, 0.002
-
-    def bits(x):
-        return np.asarray(x, dtype=np.float64).tobytes()
-
-    drives = [Drive(spec, 0.0, lower, upper) for _ in range(n)]
-    batch = DriveBatch(spec, n, lower, upper, skip_still=skip_still)
-    for t in range(150):
-        cmd = rng.choice([-0.6, -0.5, -0.0, 0.0, 0.01, 0.3, 0.5], n) * rng.uniform(0.9, 1.0, n)
-        if t % 40 > 30:  # stretches with every drive (or all but one) commanded still
-            cmd[: n - t % 2] = 0.0
-        batch.set_commands(cmd)
-        jumps, accels = batch.profile(substeps, dt)
-        for i, d in enumerate(drives):
-            d.set_command(float(cmd[i]))
-            if skip_still and d.is_still and d.command == 0.0:
-                j, a = [0.0] * substeps, [0.0] * substeps
-            else:
-                j, a = d.profile(substeps, dt)
-            assert jumps[:, i].tolist() == j and accels[:, i].tolist() == a
-            assert bits([batch.position[i], batch.velocity[i]]) == bits([d.position, d.velocity])
-            assert batch.velocity_variation[i] == d.velocity_variation
-            assert batch.pending_jump[i] == d._pending_jump
-
-
-def test_array_atan2_and_acos_are_maths_bit_for_bit():
-    rng = np.random.default_rng(5)
-    y = rng.standard_normal(20_000) * 10.0 ** rng.uniform(-4, 2, 20_000)
-    x = rng.standard_normal(20_000) * 10.0 ** rng.uniform(-4, 2, 20_000)
-    c = np.sin(y)
-    got_atan2, got_acos = atan2_array(y, x), acos_array(c)
-    want_atan2 = [math.atan2(a, b) for a, b in zip(y.tolist(), x.tolist(), strict=True)]
-    assert got_atan2.tobytes() == np.array(want_atan2).tobytes()
-    assert got_acos.tobytes() == np.array([math.acos(v) for v in c.tolist()]).tobytes()
-
-
 def _maths_loop(x, y, out):
     for i in range(x.shape[0]):
         out[0, i], out[1, i] = math.cos(x[i]), math.sin(x[i])
         out[2, i], out[3, i] = math.atan2(y[i], x[i]), math.acos(math.sin(y[i]))
         out[4, i] = math.sqrt(abs(x[i]))
+        out[5, i], out[6, i] = math.exp(-abs(y[i])), math.log(abs(y[i]))
 
 
-@pytest.mark.skipif(not jit.available(), reason="numba is not installed (the fast extra)")
-def test_numbas_maths_functions_are_maths_bit_for_bit():
+def test_the_kernels_maths_functions_are_pythons_bit_for_bit():
+    # the kernels call the C library's functions, as Python's math does: a model
+    # compiled by numba gives what the same model interpreted by Python gives
+    # (math.hypot is CPython's own algorithm, not the C library's: the kernels avoid it)
     rng = np.random.default_rng(6)
     y = rng.standard_normal(20_000) * 10.0 ** rng.uniform(-4, 2, 20_000)
     x = rng.standard_normal(20_000) * 10.0 ** rng.uniform(-4, 2, 20_000)
-    got = np.empty((5, x.size))
-    jit.compiled(_maths_loop)(x, y, got)
+    got = np.empty((7, x.size))
+    jit(_maths_loop)(x, y, got)
     want = np.empty_like(got)
     _maths_loop(x, y, want)  # (interpreted: Python's math)
     assert got.tobytes() == want.tobytes()
-    assert jit.math_function("atan2")(0.3, -2.0) == math.atan2(0.3, -2.0)
-    assert jit.math_function("sqrt")(2.0) == math.sqrt(2.0)
-    with pytest.raises(ValueError, match="name"):
-        jit.math_function("hypot")
-
-
-def test_numpy_only_turns_the_compiled_loops_off():
-    with jit.numpy_only():
-        assert not jit.available() and jit.compiled(_maths_loop) is None
-        with jit.numpy_only():
-            pass
-        assert not jit.available()  # (nested: still in force)
-    assert jit.available() == (jit._numba() is not None)
-
-
-def test_numpy_functions_that_differ_from_math_are_not_used(monkeypatch):
-    # a numpy function one ulp off for some inputs (as numpy's SIMD versions can be)
-    arctan2 = np.arctan2
-
-    def off(y, x):
-        out = arctan2(y, x)
-        return np.where(np.arange(out.size) % 997 == 0, np.nextafter(out, np.inf), out)
-
-    planar_physics.numpy_matches_math.cache_clear()
-    try:
-        monkeypatch.setattr(planar_physics.np, "arctan2", off)
-        assert not planar_physics.numpy_matches_math("atan2")
-        y, x = np.full(2000, 0.3), np.linspace(0.1, 2.0, 2000)
-        assert atan2_array(y, x).tolist() == [math.atan2(0.3, b) for b in x.tolist()]
-        # broadcast as numpy's arctan2 would: rows of y against one x
-        rows = atan2_array(np.array([[0.3] * 4, [-0.2] * 4]), x[:4])
-        assert rows.tolist() == [[math.atan2(v, b) for b in x[:4].tolist()] for v in (0.3, -0.2)]
-        with pytest.raises(ValueError, match="name"):
-            planar_physics.numpy_matches_math("hypot")
-    finally:
-        monkeypatch.undo()
-        planar_physics.numpy_matches_math.cache_clear()
-
-
-@pytest.mark.parametrize(
-    "env_id, kwargs",
-    [(PLANAR, {"episode_duration": 0.6}), (TOWER, {"episode_duration": 0.6}), CASES[6]],
-)
-def test_vector_envs_match_with_maths_functions_applied_element_by_element(env_id, kwargs):
-    # the path of CPUs where numpy's arctan2 / arccos differ from math's (AVX-512)
-    with planar_physics.maths_element_by_element():
-        ends, _ = run_both(env_id, kwargs, 3, 40)
-    assert ends >= N
 
 
 @pytest.mark.parametrize("cls", [PlanarCraneVectorEnv, TowerCraneVectorEnv])
@@ -483,42 +338,8 @@ def test_vector_envs_are_registered_as_vector_entry_points(cls):
     assert isinstance(native(env_id, 2), cls)
 
 
-def test_bench_times_the_element_by_element_path_on_request(capsys, monkeypatch):
-    from crane_envs.bench import main
-
-    calls = []
-    element_wise = planar_physics.map_float
-
-    def counted(*args):
-        calls.append(args[0])
-        return element_wise(*args)
-
-    monkeypatch.setattr(planar_physics, "map_float", counted)
-    argv = ["--steps", "200", "--rounds", "1", "--sizes", "8", "--envs", TOWER, "--no-accuracy"]
-    main([*argv, "--maths-element-by-element"])
-    assert math.atan2 in calls and math.acos in calls
-    assert "element by element" in capsys.readouterr().out
-    assert not planar_physics._ELEMENT_BY_ELEMENT[0]  # (restored)
-    numpy_atan2 = planar_physics.numpy_matches_math("atan2")  # (its check maps math's too)
-    planar_physics.numpy_matches_math("acos")
-    calls.clear()
-    main([*argv, "--numpy-only"])  # (restored: numpy's functions again where they match)
-    assert (math.atan2 in calls) == (not numpy_atan2)
-    assert "numpy path (--numpy-only)" in capsys.readouterr().out
-    assert jit.available() == (jit._numba() is not None)  # (restored)
-
-
-@pytest.mark.skipif(not jit.available(), reason="numba is not installed (the fast extra)")
-def test_bench_says_it_ran_numbas_loops(capsys):
-    from crane_envs.bench import main
-
-    main(["--steps", "200", "--rounds", "1", "--sizes", "8", "--envs", TOWER, "--no-accuracy"])
-    out = capsys.readouterr().out
-    assert "numba installed (the fast extra): the tower's vector env runs compiled loops." in out
-
-
 def test_bench_prints_the_vector_columns(capsys):
-    from crane_envs.bench import main
+    from crane_envs.bench.envs import main
 
     main(["--steps", "200", "--rounds", "1", "--sizes", "8", "--envs", PLANAR, "--no-accuracy"])
     out = capsys.readouterr().out
@@ -588,7 +409,7 @@ def test_many_planar_cranes_follow_the_single_envs_exactly():
     many_cranes_follow_the_single_envs(PLANAR)
 
 
-def test_many_tower_cranes_follow_the_single_envs_exactly(loop_path):
+def test_many_tower_cranes_follow_the_single_envs_exactly():
     many_cranes_follow_the_single_envs(TOWER)
 
 

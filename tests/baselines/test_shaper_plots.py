@@ -67,3 +67,40 @@ def test_missing_matplotlib_names_the_extra(monkeypatch):
     monkeypatch.setitem(sys.modules, "matplotlib.pyplot", None)
     with pytest.raises(ImportError, match=r"crane-shaping\[plot\]"):
         plots.plot_vector_diagram(zv(1.0), 1.0)
+
+
+def test_comparison_plots_label_the_shapers_from_the_table(monkeypatch, tmp_path):
+    from baselines import evaluation as ev
+    from baselines.shapers import SHAPER_TABLE
+
+    specs = [ev.planar_policy_specs()[n] for n in ("unshaped", "zv", "ei2hump")]
+    ideal = {"ideal_drive": True}
+    scenarios = ev.nominal_scenarios(ev.PLANAR_ID, 1, env_kwargs=ideal)
+    scenarios += ev.frequency_scenarios(ev.PLANAR_ID, 1, errors=(-0.2, 0.2), env_kwargs=ideal)
+    result = ev.evaluate(specs, scenarios, progress=False)
+    legends = {}
+    save = plots.save_figure
+
+    def record(fig, path):
+        legends[path.name] = [
+            {t.get_text() for t in ax.get_legend().get_texts()}
+            for ax in fig.axes
+            if ax.get_legend() is not None
+        ]
+        return save(fig, path)
+
+    monkeypatch.setattr(plots, "save_figure", record)
+    written = plots.write_comparison_plots(result, specs, tmp_path, drives=["ideal"], ei_vtol=0.005)
+    assert [p.name for p in written] == [
+        "traces_planar.png",
+        "robustness_planar.png",
+        "sensitivity_planar.png",
+    ]
+    labels = {"unshaped", SHAPER_TABLE["zv"].label, SHAPER_TABLE["ei2hump"].label}
+    assert plots.policy_label("ei2hump") == "EI2HUMP" and plots.policy_label("agent") == "agent"
+    assert legends["traces_planar.png"] == [labels]
+    assert legends["robustness_planar.png"] == [labels]
+    (sensitivity,) = legends["sensitivity_planar.png"]
+    assert {"ZV", "EI2HUMP", "tolerance", "simulated, ideal drive"} <= sensitivity
+    for path in written:
+        assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

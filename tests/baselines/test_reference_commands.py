@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 from scipy import signal
 
-from baselines.commands import (
+from baselines.multi_input import mi_zv
+from baselines.reference_commands import (
     SampledCommand,
     bang_coast_bang_command,
     pulse_command,
@@ -18,7 +19,6 @@ from baselines.commands import (
     step_command,
     trapezoidal_move,
 )
-from baselines.multi_input import mi_zv
 from baselines.shapers import Shaper, zv, zvd
 from crane_envs.modal import ModalModel
 

@@ -132,7 +132,7 @@ def test_without_ray_the_command_names_the_extra(tmp_path, monkeypatch, capsys):
 
 
 def test_ray_session_connects_to_an_existing_cluster_and_leaves_it_running(monkeypatch):
-    from baselines import distributed
+    from baselines.evaluation import ray_backend as distributed
 
     calls = []
 
@@ -230,13 +230,10 @@ def test_two_trial_sweep_end_to_end_on_a_local_ray(tmp_path):
 
 
 @pytest.fixture(scope="module")
-def ray_cluster():
-    ray = _ray()
-    from baselines.distributed import ray_session
-
-    with ray_session(num_cpus=2):
-        yield ray
-    assert not ray.is_initialized()
+def sweep_cluster(ray_cluster):
+    """Return the shared local Ray (``tests/conftest.py``), with the train extra sweeps need."""
+    _ray()
+    return ray_cluster
 
 
 class KillFirstReporter(_Callback):  # type: ignore[misc, valid-type]
@@ -262,7 +259,7 @@ def _states(trial_dir):
                                                                      S.STATE_FILE))]  # fmt: skip
 
 
-def test_a_killed_worker_is_retried_from_its_checkpoint(ray_cluster, tmp_path):
+def test_a_killed_worker_is_retried_from_its_checkpoint(sweep_cluster, tmp_path):
     spec = S.SweepSpec.from_mapping(_tiny("fault", timesteps=1024, report_every=512))
     result = S.sweep(spec, out=tmp_path / "out", verbose=0, callbacks=[KillFirstReporter()])
     killed = KillFirstReporter.killed
@@ -292,7 +289,7 @@ class InterruptAfterFirstTrial(_Callback):  # type: ignore[misc, valid-type]
 
 
 def test_an_interrupted_sweep_resumes_without_retraining_finished_trials(
-    ray_cluster, tmp_path, capsys
+    sweep_cluster, tmp_path, capsys
 ):
     path = _write(tmp_path, _tiny("resume", 256, 128, max_concurrent_trials=1))
     out = tmp_path / "out"

@@ -1,240 +1,31 @@
-"""The seed's benchmark models: TwoMassSpringDamper-v0 and BeamSpringMass-v0.
+"""The seed's two-mass and beam models: TwoMassSpringDamper-v0 and BeamSpringMass-v0.
 
 Physics against analytic linear models written here, independently of the
 pymunk code (scipy ``solve_ivp`` of the equations of motion); modal models
-against simulation; API conformance, determinism and bad input as for the
-cranes (tests/test_envs.py).
+against simulation; their endings. API conformance, determinism and bad
+input are checked with the cranes' (tests/crane_envs/envs/test_envs.py).
 """
 
 from __future__ import annotations
 
 import math
-import pickle
-import warnings
 
 import gymnasium as gym
 import numpy as np
 import pytest
-from gymnasium.utils.env_checker import check_env
 from scipy.integrate import solve_ivp
 
 import crane_envs  # noqa: F401
-from crane_envs.envs.benchmark import (
-    BangCoastBangReference,
-    BeamSpringMassEnv,
-    TwoMassSpringDamperEnv,
-)
-from crane_envs.physics.benchmark import (
-    BeamSpringMassConfig,
-    BeamSpringMassModel,
-    TwoMassConfig,
-    TwoMassModel,
-)
+from crane_envs.envs.two_mass import BangCoastBangReference, TwoMassSpringDamperEnv
+from crane_envs.physics.beam import BeamSpringMassConfig, BeamSpringMassModel
 from crane_envs.physics.drives import DriveSpec
+from crane_envs.physics.two_mass import TwoMassConfig, TwoMassModel
 
 TWO = "crane_envs/TwoMassSpringDamper-v0"
 BEAM = "crane_envs/BeamSpringMass-v0"
-CASES = [
-    (TWO, {}),
-    (TWO, {"actuated": ("u1", "u2")}),
-    (TWO, {"u2_on": "M2", "damping": 0.5, "mass2": 2.0}),
-    (BEAM, {}),
-    (BEAM, {"ideal_drive": True, "actuated": ("x1", "theta")}),
-    (BEAM, {"drive_time_constant": 0.05, "damping": 0.3, "actuated": ("x1",)}),
-]
-BOTH = [TWO, BEAM]
-ALLOWED_WARNINGS = (
-    # unbounded observation box, as for the cranes (tests/test_envs.py)
-    "observation space minimum value is -infinity",
-    "observation space maximum value is infinity",
-)
 
 
-def _bad_warnings(caught) -> list[str]:
-    return [
-        str(w.message) for w in caught if not any(s in str(w.message) for s in ALLOWED_WARNINGS)
-    ]
-
-
-# ----------------------------------------------------------------------------- API
-
-
-@pytest.mark.parametrize("env_id, kwargs", CASES)
-def test_gymnasium_env_checker_passes(env_id, kwargs):
-    env = gym.make(env_id, **kwargs).unwrapped
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        check_env(env, skip_render_check=True)
-    assert not _bad_warnings(caught)
-
-
-@pytest.mark.parametrize("env_id, kwargs", CASES)
-def test_sb3_env_checker_passes(env_id, kwargs):
-    sb3_env_checker = pytest.importorskip("stable_baselines3.common.env_checker")
-    env = gym.make(env_id, **kwargs).unwrapped
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        sb3_env_checker.check_env(env, warn=True)
-    assert not _bad_warnings(caught)
-
-
-@pytest.mark.parametrize("env_class", [TwoMassSpringDamperEnv, BeamSpringMassEnv])
-def test_env_card_has_the_fixed_sections(env_class):
-    for heading in (
-        "Description",
-        "Action Space",
-        "Observation Space",
-        "Rewards",
-        "Starting State",
-        "Episode End",
-        "Arguments",
-        "Version History",
-    ):
-        assert f"## {heading}" in env_class.__doc__, heading
-
-
-def random_rollout(env, seed: int, n: int = 400):
-    obs, _ = env.reset(seed=seed)
-    env.action_space.seed(seed)
-    out = [obs]
-    for _ in range(n):
-        obs, _reward, terminated, truncated, _ = env.step(env.action_space.sample())
-        out.append(obs)
-        if terminated or truncated:
-            out.append(env.reset()[0])
-    return np.array(out)
-
-
-@pytest.mark.parametrize("env_id, kwargs", CASES)
-def test_same_seed_same_trajectory_bit_identical(env_id, kwargs):
-    a = random_rollout(gym.make(env_id, **kwargs), seed=3)
-    b = random_rollout(gym.make(env_id, **kwargs), seed=3)
-    c = random_rollout(gym.make(env_id, **kwargs), seed=4)
-    assert a.tobytes() == b.tobytes()
-    assert a.shape != c.shape or a.tobytes() != c.tobytes()
-
-
-@pytest.mark.parametrize("env_id", BOTH)
-def test_reset_rebuilds_the_world_so_an_episode_replays_exactly(env_id):
-    env = gym.make(env_id)
-    assert random_rollout(env, 7, 150).tobytes() == random_rollout(env, 7, 150).tobytes()
-
-
-@pytest.mark.parametrize("env_id", BOTH)
-def test_env_pickles_mid_episode(env_id):
-    env = gym.make(env_id).unwrapped
-    env.reset(seed=0)
-    for _ in range(37):
-        env.step(env.action_space.sample())
-    clone = pickle.loads(pickle.dumps(env))
-    for _ in range(20):
-        action = env.action_space.sample()
-        a, b = clone.step(action), env.step(action)
-        assert a[0].tobytes() == b[0].tobytes()
-        assert a[1] == b[1]
-
-
-@pytest.mark.parametrize("env_id", BOTH)
-@pytest.mark.parametrize("bad", [np.nan, np.inf])
-def test_non_finite_action_raises_and_leaves_the_state_unchanged(env_id, bad):
-    env, twin = gym.make(env_id).unwrapped, gym.make(env_id).unwrapped
-    for e in (env, twin):
-        e.reset(seed=1)
-        e.step(np.array([0.7], np.float32))
-    with pytest.raises(ValueError, match="finite"):
-        env.step(np.array([bad], np.float32))
-    a = env.step(np.array([-0.3], np.float32))
-    b = twin.step(np.array([-0.3], np.float32))
-    assert a[0].tobytes() == b[0].tobytes()
-    assert env.time == twin.time
-
-
-@pytest.mark.parametrize(
-    "kwargs, name",
-    [
-        ({"mass1": 0.0}, "mass1"),
-        ({"mass2": -1.0}, "mass2"),
-        ({"stiffness": float("nan")}, "stiffness"),
-        ({"damping": -0.1}, "damping"),
-        ({"damping": 100.0}, "damping"),  # above critical
-        ({"rest_length": 0.0}, "rest_length"),
-        ({"u2_on": "M3"}, "u2_on"),
-        ({"max_force": 0.0}, "max_force"),
-        ({"max_speed": 0.0}, "max_speed"),
-        ({"physics_dt": 0.0}, "physics_dt"),
-        ({"control_dt": 0.0015}, "control_dt"),
-        ({"actuated": ("u3",)}, "actuated"),
-        ({"move_distance": (1.0, 20.0)}, "move_distance"),
-        ({"track_limits": (1.0, -1.0)}, "track_limits"),
-        ({"reward_weights": {"swnig": 1.0}}, "reward_weights"),
-    ],
-)
-def test_two_mass_invalid_arguments_name_the_argument(kwargs, name):
-    with pytest.raises(ValueError, match=name):
-        gym.make(TWO, **kwargs)
-
-
-@pytest.mark.parametrize(
-    "kwargs, name",
-    [
-        ({"beam_length": 0.0}, "beam_length"),
-        ({"mass": -1.0}, "mass"),
-        ({"stiffness": 0.0}, "stiffness"),
-        ({"damping": float("inf")}, "damping"),
-        ({"rest_length": -1.0}, "rest_length"),
-        ({"max_speed": 0.0}, "max_speed"),
-        ({"theta_max_acceleration": 0.0}, "max_acceleration"),
-        ({"theta_limits": (0.1, 0.5)}, "theta_limits"),
-        ({"actuated": ("slew",)}, "actuated"),
-        ({"move_distance": (0.5, 0.2)}, "move_distance"),
-        ({"rail_limits": (1.0, 1.0)}, "rail_limits"),
-        ({"episode_duration": 0.0}, "episode_duration"),
-    ],
-)
-def test_beam_invalid_arguments_name_the_argument(kwargs, name):
-    with pytest.raises(ValueError, match=name):
-        gym.make(BEAM, **kwargs)
-
-
-@pytest.mark.parametrize("env_id", BOTH)
-def test_unknown_keyword_and_reset_option_are_rejected(env_id):
-    with pytest.raises(TypeError, match="stifness"):
-        gym.make(env_id, stifness=1.0)
-    env = gym.make(env_id).unwrapped
-    with pytest.raises(ValueError, match="distnace"):
-        env.reset(seed=0, options={"distnace": 1.0})
-    with pytest.raises(ValueError, match="distance"):
-        env.reset(seed=0, options={"distance": float("nan")})
-
-
-@pytest.mark.parametrize("env_id, kwargs", CASES)
-def test_observation_names_label_every_entry(env_id, kwargs):
-    env = gym.make(env_id, **kwargs).unwrapped
-    obs, _ = env.reset(seed=0)
-    names = env.observation_names
-    assert len(names) == obs.shape[0] == len(set(names))
-    for _ in range(40):
-        obs, *_ = env.step(env.raw_reference_action())
-    assert obs[names.index("time")] == pytest.approx(env.time)
-    ref = env.raw_reference()
-    for i, n in enumerate(env.input_names):
-        assert obs[names.index(f"{n}.reference")] == pytest.approx(ref[i], abs=1e-6)
-
-
-@pytest.mark.parametrize("env_id", BOTH)
-def test_extreme_random_actions_never_give_a_non_finite_observation(env_id):
-    env = gym.make(env_id, actuated=gym.make(env_id).unwrapped.input_names).unwrapped
-    rng = np.random.default_rng(0)
-    env.reset(seed=0)
-    reasons = set()
-    for _ in range(6000):
-        action = rng.choice([-1e9, -1.0, 0.0, 1.0, 1e9], size=2).astype(np.float32)
-        obs, reward, terminated, truncated, info = env.step(action)
-        assert math.isfinite(reward) and np.all(np.isfinite(obs))
-        if terminated or truncated:
-            reasons.add(info.get("termination_reason"))
-            env.reset()
-    assert reasons  # episodes did end, by a limit or the time limit
+# ----------------------------------------------------------------------------- endings
 
 
 def test_spring_limit_and_track_end_terminate_with_a_reason():
@@ -258,17 +49,7 @@ def test_spring_limit_and_track_end_terminate_with_a_reason():
     assert "episode_metrics" in info
 
 
-def test_rgb_array_rendering_returns_an_image_and_does_not_change_physics():
-    for env_id in BOTH:
-        env = gym.make(env_id, render_mode="rgb_array").unwrapped
-        plain = gym.make(env_id).unwrapped
-        env.reset(seed=0)
-        plain.reset(seed=0)
-        for _ in range(20):
-            a = env.step(np.array([0.5], np.float32))[0]
-            img = env.render()
-            assert a.tobytes() == plain.step(np.array([0.5], np.float32))[0].tobytes()
-        assert img.shape == (200, 600, 3) and img.dtype == np.uint8 and img.std() > 0
+def test_the_spring_envs_render_rgb_array_only():
     with pytest.raises(ValueError, match="render_mode"):
         TwoMassSpringDamperEnv(render_mode="human")  # rgb_array only (no window)
 
@@ -365,23 +146,32 @@ def test_two_mass_pymunk_model_matches_the_linear_equations(cfg):
     assert abs(v2 - v1 - model.deflection[1]) < 1e-15
 
 
+def _free_period(model, n_steps: int) -> float:
+    """Mean period (s) of the model's free spring oscillation over ``n_steps`` substeps.
+
+    From the upward zero crossings of the deflection, interpolated linearly.
+    """
+    dt = model.config.physics_dt
+    q = [model.deflection[0]]
+    for _ in range(n_steps):
+        model.step(1)
+        q.append(model.deflection[0])
+    q = np.array(q)
+    t = np.arange(q.size) * dt
+    up = np.flatnonzero((q[:-1] < 0) & (q[1:] >= 0))
+    crossings = t[up] - q[up] * dt / (q[up + 1] - q[up])
+    return float(np.diff(crossings).mean())
+
+
 @pytest.mark.parametrize("damping", [0.0, 0.3, 1.5])
 def test_two_mass_frequency_and_damping_are_the_closed_forms(damping):
     config = TwoMassConfig(mass1=0.8, mass2=1.5, stiffness=30.0, damping=damping)
     model = TwoMassModel(config, deflection=(0.05, 0.0))
-    q = [model.deflection[0]]
-    for _ in range(6000):
-        model.step(1)
-        q.append(model.deflection[0])
-    q = np.array(q)
-    t = np.arange(q.size) * config.physics_dt
-    up = np.flatnonzero((q[:-1] < 0) & (q[1:] >= 0))
-    crossings = t[up] - q[up] * config.physics_dt / (q[up + 1] - q[up])
+    period = _free_period(model, 6000)
     mu = 0.8 * 1.5 / 2.3
     w = math.sqrt(30.0 / mu)
     zeta = damping / (2 * mu * w)
     wd = w * math.sqrt(1 - zeta**2)
-    period = np.diff(crossings).mean()
     # undamped: leapfrog, (w dt)^2 / 24; the damper adds about zeta w dt / 2 (first order)
     assert period == pytest.approx(2 * math.pi / wd, rel=2e-4 + zeta * w * config.physics_dt)
     mm = config.modal_model()
@@ -511,17 +301,10 @@ def test_beam_pymunk_model_matches_eqs_2_3(theta_speed, damping, exact_sin, boun
 def test_beam_frequency_and_damping_are_the_closed_forms(damping):
     config = BeamSpringMassConfig(mass=0.6, stiffness=20.0, damping=damping)
     model = BeamSpringMassModel(config, deflection=(0.05, 0.0))
-    q = [model.deflection[0]]
-    for _ in range(5000):
-        model.step(1)
-        q.append(model.deflection[0])
-    q = np.array(q)
-    t = np.arange(q.size) * config.physics_dt
-    up = np.flatnonzero((q[:-1] < 0) & (q[1:] >= 0))
-    crossings = t[up] - q[up] * config.physics_dt / (q[up + 1] - q[up])
+    period = _free_period(model, 5000)
     w = math.sqrt(20.0 / 0.6)
     zeta = damping / (2 * 0.6 * w)
-    assert np.diff(crossings).mean() == pytest.approx(
+    assert period == pytest.approx(
         2 * math.pi / (w * math.sqrt(1 - zeta**2)), rel=2e-4 + zeta * w * config.physics_dt
     )
     assert config.modal_model().damping_ratios[0] == pytest.approx(zeta, rel=1e-12)
@@ -592,20 +375,8 @@ def test_mi_zv_scaling_follows_the_mass_u2_pushes(u2_on):
     assert residuals[1] / residuals[0] < 1e-3
 
 
-def test_async_vector_env_runs_the_benchmark_envs():
-    for env_id in BOTH:
-        vec = gym.make_vec(env_id, num_envs=2, vectorization_mode="async")
-        try:
-            obs, _ = vec.reset(seed=0)
-            for _ in range(10):
-                obs, *_ = vec.step(vec.action_space.sample())
-            assert obs.shape[0] == 2 and np.all(np.isfinite(obs))
-        finally:
-            vec.close()
-
-
 def test_bench_accuracy_figures_are_small_against_the_closed_forms():
-    from crane_envs.bench import accuracy
+    from crane_envs.bench.envs import accuracy
 
     for env_id in ("crane_envs/PlanarCrane-v0", "crane_envs/TowerCrane-v0"):
         freq, drift = accuracy(env_id, duration=10.0)
@@ -617,7 +388,7 @@ def test_bench_accuracy_figures_are_small_against_the_closed_forms():
 
 
 def test_bench_prints_a_markdown_table(capsys):
-    from crane_envs.bench import main
+    from crane_envs.bench.envs import main
 
     main(["--steps", "200", "--rounds", "1", "--envs", "crane_envs/PlanarCrane-v0"])
     out = capsys.readouterr().out
