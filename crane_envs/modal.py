@@ -6,23 +6,179 @@ the block-diagonal form of Vaughan & Singhose's multi-input shaping paper
 
 .. math::
 
-    \\ddot q_l + 2 \\zeta_l \\omega_l \\dot q_l + \\omega_l^2 q_l
-        = \\sum_k b^l_k \\, a_k, \\qquad l = 1, \\dots, p,
+    \ddot q_l + 2 \zeta_l \omega_l \dot q_l + \omega_l^2 q_l
+        = \sum_k b^l_k \, a_k, \qquad l = 1, \dots, p,
 
 where :math:`a_k` is the acceleration of actuator :math:`k` in its own units
 (m/s^2 for travel and hoist drives, rad/s^2 for slewing), i.e. the time
 derivative of its velocity command.
+
+:meth:`ModalModel.to_statespace` exports that form as a linear state-space
+model :math:`\dot x = A x + B u`, :math:`y = C x + D u`: the state
+:math:`x = [q_1, \dot q_1, \dots, q_p, \dot q_p]` (modal units and their
+rates), the input :math:`u = [a_1, \dots, a_k]` and the output the modal
+coordinates, their rates or the whole state (:class:`StateSpaceArrays`, or a
+python-control ``StateSpace`` with its signals named when python-control is
+installed; it is not a dependency of this package).
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import Any, Literal, overload
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["ModalModel"]
+from crane_envs.checks import flag
+
+__all__ = ["STATESPACE_OUTPUTS", "ModalModel", "StateSpaceArrays"]
+
+STATESPACE_OUTPUTS = ("position", "rate", "state")
+"""Outputs :meth:`ModalModel.to_statespace` offers: the modal coordinates, their rates, both."""
+
+CONTROL_INSTALL = "pip install control"
+"""Command that installs python-control (not a dependency of crane-shaping)."""
+
+
+def _read_only(name: str, value: ArrayLike, ndim: int) -> NDArray[np.float64]:
+    arr = np.array(value, dtype=float)
+    if arr.ndim != ndim:
+        raise ValueError(f"{name} must be {ndim}-dimensional, got shape {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name} must be finite")
+    arr.setflags(write=False)
+    return arr
+
+
+@dataclass(frozen=True)
+class StateSpaceArrays:
+    r"""A continuous-time linear state-space model with named signals.
+
+    .. math::
+
+        \dot x = A x + B u, \qquad y = C x + D u
+
+    Returned by :meth:`ModalModel.to_statespace`; the arrays are read-only
+    copies.
+
+    Parameters
+    ----------
+    A : array_like, shape (n, n)
+        State matrix (1/s and 1/s^2 blocks for a modal model).
+    B : array_like, shape (n, m)
+        Input matrix (modal unit per actuator unit, e.g. rad per m).
+    C : array_like, shape (r, n)
+        Output matrix.
+    D : array_like, shape (r, m)
+        Feedthrough matrix.
+    state_names, input_names, output_names : sequence of str
+        Names of the ``n`` states, ``m`` inputs and ``r`` outputs, each unique.
+
+    Raises
+    ------
+    ValueError
+        If a shape is inconsistent, an entry is not finite or the names are
+        not unique or not one per signal.
+    """
+
+    A: NDArray[np.float64]
+    B: NDArray[np.float64]
+    C: NDArray[np.float64]
+    D: NDArray[np.float64]
+    state_names: tuple[str, ...]
+    input_names: tuple[str, ...]
+    output_names: tuple[str, ...]
+
+    def __post_init__(self) -> None:
+        """Check the shapes and names; keep read-only float copies of the arrays."""
+        a = _read_only("A", self.A, 2)
+        b = _read_only("B", self.B, 2)
+        c = _read_only("C", self.C, 2)
+        d = _read_only("D", self.D, 2)
+        n, m, r = a.shape[0], b.shape[1], c.shape[0]
+        expected = {"A": (n, n), "B": (n, m), "C": (r, n), "D": (r, m)}
+        for key, arr in zip("ABCD", (a, b, c, d), strict=True):
+            if arr.shape != expected[key]:
+                raise ValueError(
+                    f"{key} must have shape {expected[key]} (A: (n, n), B: (n, m), C: (r, n), "
+                    f"D: (r, m)), got {arr.shape}"
+                )
+        names: dict[str, tuple[str, ...]] = {}
+        for key, value, size in (
+            ("state_names", self.state_names, n),
+            ("input_names", self.input_names, m),
+            ("output_names", self.output_names, r),
+        ):
+            t = tuple(str(v) for v in value)
+            if len(t) != size or len(set(t)) != size:
+                raise ValueError(f"{key} must be {size} unique names, got {t}")
+            names[key] = t
+        for key, arr in zip("ABCD", (a, b, c, d), strict=True):
+            object.__setattr__(self, key, arr)
+        for key, t in names.items():
+            object.__setattr__(self, key, t)
+
+    @property
+    def n_states(self) -> int:
+        """Number of states n."""
+        return int(self.A.shape[0])
+
+    @property
+    def n_inputs(self) -> int:
+        """Number of inputs m."""
+        return int(self.B.shape[1])
+
+    @property
+    def n_outputs(self) -> int:
+        """Number of outputs r."""
+        return int(self.C.shape[0])
+
+    def poles(self) -> NDArray[np.complex128]:
+        """Eigenvalues of ``A`` (rad/s; for a mode, ``-zeta w ± i w sqrt(1 - zeta^2)``)."""
+        return np.linalg.eigvals(self.A).astype(complex)
+
+    def to_control(self, name: str | None = None) -> Any:
+        """Return the model as a python-control ``StateSpace`` with its signals named.
+
+        Parameters
+        ----------
+        name : str, optional
+            The system's name (python-control's default if None).
+
+        Returns
+        -------
+        control.StateSpace
+            Continuous time (``dt = 0``), with ``states``, ``inputs`` and
+            ``outputs`` labelled by :attr:`state_names`, :attr:`input_names`
+            and :attr:`output_names`.
+
+        Raises
+        ------
+        ModuleNotFoundError
+            If python-control is not installed (the message says ``pip install control``).
+        """
+        try:
+            import control
+        except ImportError as exc:
+            raise ModuleNotFoundError(
+                "a python-control StateSpace needs python-control, which crane-shaping does not "
+                f"depend on: {CONTROL_INSTALL}",
+                name="control",
+            ) from exc
+        kwargs: dict[str, Any] = {} if name is None else {"name": str(name)}
+        return control.ss(
+            self.A,
+            self.B,
+            self.C,
+            self.D,
+            0,
+            states=list(self.state_names),
+            inputs=list(self.input_names),
+            outputs=list(self.output_names),
+            **kwargs,
+        )
 
 
 @dataclass(frozen=True)
@@ -32,9 +188,9 @@ class ModalModel:
     Parameters
     ----------
     frequencies : array_like, shape (p,)
-        Undamped natural frequencies :math:`\\omega_l` in rad/s, all > 0.
+        Undamped natural frequencies :math:`\omega_l` in rad/s, all > 0.
     damping_ratios : array_like, shape (p,)
-        Damping ratios :math:`\\zeta_l`, each in [0, 1).
+        Damping ratios :math:`\zeta_l`, each in [0, 1).
     input_gains : array_like, shape (p, k)
         Entries :math:`b^l_k` of the block-diagonal input matrix: the modal
         acceleration of mode ``l`` per unit acceleration of actuator ``k``.
@@ -125,12 +281,12 @@ class ModalModel:
 
     @property
     def frequencies_hz(self) -> NDArray[np.float64]:
-        r"""Undamped natural frequencies in Hz, :math:`\\omega_l / 2\\pi`."""
+        r"""Undamped natural frequencies in Hz, :math:`\omega_l / 2\pi`."""
         return self.frequencies / (2.0 * np.pi)
 
     @property
     def damped_frequencies(self) -> NDArray[np.float64]:
-        r"""Damped natural frequencies :math:`\\omega_l \\sqrt{1-\\zeta_l^2}` in rad/s."""
+        r"""Damped natural frequencies :math:`\omega_l \sqrt{1-\zeta_l^2}` in rad/s."""
         return self.frequencies * np.sqrt(1.0 - self.damping_ratios**2)
 
     def input_index(self, name_or_index: str | int) -> int:
@@ -174,6 +330,87 @@ class ModalModel:
             a[2 * l_ + 1, 2 * l_ + 1] = -2.0 * z * w
             b[2 * l_ + 1, :] = self.input_gains[l_]
         return a, b
+
+    @overload
+    def to_statespace(
+        self, output: str = ..., *, as_control: Literal[False] = ...
+    ) -> StateSpaceArrays: ...
+
+    @overload
+    def to_statespace(self, output: str = ..., *, as_control: Literal[True]) -> Any: ...
+
+    @overload
+    def to_statespace(self, output: str = ..., *, as_control: bool) -> Any: ...
+
+    def to_statespace(self, output: str = "position", *, as_control: bool = False) -> Any:
+        r"""Return the block-diagonal form of seed eq. 12 as a state-space model.
+
+        .. math::
+
+            \dot x = A x + B u, \quad y = C x + D u, \qquad
+            x = [q_1, \dot q_1, \dots, q_p, \dot q_p], \quad u = [a_1, \dots, a_k]
+
+        with ``A`` and ``B`` those of :meth:`state_space`, and ``D = 0``.
+
+        Parameters
+        ----------
+        output : {"position", "rate", "state"}
+            What ``y`` holds: the modal coordinates :math:`q_l` (modal units,
+            e.g. rad; ``C`` picks rows ``2l`` of the state), their rates
+            :math:`\dot q_l` (modal units per second), or the whole state.
+        as_control : bool
+            Return a python-control ``StateSpace`` (:meth:`StateSpaceArrays.to_control`)
+            instead of the arrays. python-control is not a dependency of this
+            package (``pip install control``).
+
+        Returns
+        -------
+        StateSpaceArrays or control.StateSpace
+            Signals named ``q_<mode>`` and ``qdot_<mode>`` (states and outputs,
+            by :attr:`mode_names`; ``mode<l>`` if those are not unique) and
+            ``a_<input>`` (inputs, the actuator accelerations in m/s^2 or
+            rad/s^2, by :attr:`input_names`).
+
+        Raises
+        ------
+        ValueError
+            Naming ``output`` or ``as_control`` when it is not one of the allowed values.
+        ModuleNotFoundError
+            If ``as_control`` is True and python-control is not installed.
+
+        Examples
+        --------
+        >>> m = ModalModel([2.0], [0.0], [[-0.5]], ["trolley"])
+        >>> ss = m.to_statespace()
+        >>> ss.state_names, ss.input_names, ss.output_names
+        (('q_mode0', 'qdot_mode0'), ('a_trolley',), ('q_mode0',))
+        """
+        if not isinstance(output, str) or output not in STATESPACE_OUTPUTS:
+            raise ValueError(f"output must be one of {STATESPACE_OUTPUTS}, got {output!r}")
+        control = flag("as_control", as_control)
+        a, b = self.state_space()
+        p = self.n_modes
+        modes = (
+            self.mode_names
+            if len(set(self.mode_names)) == p
+            else tuple(f"mode{i}" for i in range(p))
+        )
+        states = tuple(f"{kind}_{mode}" for mode in modes for kind in ("q", "qdot"))
+        rows = {
+            "position": list(range(0, 2 * p, 2)),
+            "rate": list(range(1, 2 * p, 2)),
+            "state": list(range(2 * p)),
+        }[output]
+        arrays = StateSpaceArrays(
+            a,
+            b,
+            np.eye(2 * p)[rows],
+            np.zeros((len(rows), self.n_inputs)),
+            states,
+            tuple(f"a_{name}" for name in self.input_names),
+            tuple(states[i] for i in rows),
+        )
+        return arrays.to_control() if control else arrays
 
     def select_inputs(self, names: Sequence[str | int]) -> ModalModel:
         """Model restricted to some actuators (columns), in the order given."""

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
+import sys
 
 import gymnasium as gym
 import numpy as np
@@ -10,6 +12,7 @@ import pytest
 
 import crane_envs  # noqa: F401
 from crane_envs import ModalModel
+from crane_envs.modal import StateSpaceArrays
 from crane_envs.physics import reference as ref
 
 G = 9.81
@@ -127,3 +130,148 @@ def test_unknown_input_name_is_a_clear_error():
     mm = ModalModel([1.0], [0.0], [[1.0]], ["trolley"])
     with pytest.raises(KeyError, match="slew"):
         mm.input_index("slew")
+
+
+# ------------------------------------------------------------------ state-space export
+def hand_poles(w, z):
+    """-zeta w ± i w sqrt(1 - zeta^2) for each mode, written out."""
+    out = []
+    for wl, zl in zip(w, z, strict=True):
+        wd = wl * math.sqrt(1.0 - zl * zl)
+        out += [complex(-zl * wl, wd), complex(-zl * wl, -wd)]
+    return np.array(sorted(out, key=lambda c: (c.real, c.imag)))
+
+
+def by_value(poles):
+    return np.array(sorted(np.asarray(poles, dtype=complex), key=lambda c: (c.real, c.imag)))
+
+
+def damped_step(w, z, t):
+    """Unit-gain step response of q'' + 2 z w q' + w^2 q = w^2 (closed form) and its rate."""
+    wd = w * math.sqrt(1.0 - z * z)
+    decay = np.exp(-z * w * t)
+    q = 1.0 - decay * (np.cos(wd * t) + z / math.sqrt(1.0 - z * z) * np.sin(wd * t))
+    q_rate = w * w / wd * decay * np.sin(wd * t)
+    return q, q_rate
+
+
+TWO_MODES = ModalModel(
+    [2.0, 5.0], [0.1, 0.3], [[1.0, -2.0], [0.5, 3.0]], ["trolley", "bridge"], ["low", "high"]
+)
+
+
+def test_statespace_poles_are_the_damped_mode_pairs():
+    for w, z in (([2.0, 5.0], [0.1, 0.3]), ([3.1321], [0.0]), ([0.7, 1.4, 9.0], [0.0, 0.5, 0.9])):
+        mm = ModalModel(w, z, np.ones((len(w), 1)), ["trolley"])
+        ss = mm.to_statespace()
+        expected = hand_poles(w, z)
+        np.testing.assert_allclose(by_value(np.linalg.eigvals(ss.A)), expected, atol=1e-12)
+        np.testing.assert_allclose(by_value(ss.poles()), expected, atol=1e-12)
+
+
+@pytest.mark.parametrize(
+    "output, rows, names",
+    [
+        ("position", [0, 2], ("q_low", "q_high")),
+        ("rate", [1, 3], ("qdot_low", "qdot_high")),
+        ("state", [0, 1, 2, 3], ("q_low", "qdot_low", "q_high", "qdot_high")),
+    ],
+)
+def test_statespace_arrays_and_names(output, rows, names):
+    ss = TWO_MODES.to_statespace(output)
+    a, b = TWO_MODES.state_space()
+    np.testing.assert_array_equal(ss.A, a)
+    np.testing.assert_array_equal(ss.B, b)
+    np.testing.assert_array_equal(ss.C, np.eye(4)[rows])
+    np.testing.assert_array_equal(ss.D, np.zeros((len(rows), 2)))
+    assert ss.state_names == ("q_low", "qdot_low", "q_high", "qdot_high")
+    assert ss.input_names == ("a_trolley", "a_bridge")
+    assert ss.output_names == names
+    assert (ss.n_states, ss.n_inputs, ss.n_outputs) == (4, 2, len(rows))
+
+
+def test_statespace_step_response_is_the_damped_oscillators():
+    """scipy.signal.lsim of constant accelerations against the closed form, mode by mode."""
+    signal = pytest.importorskip("scipy.signal")
+    ss = TWO_MODES.to_statespace("state")
+    u0 = np.array([0.3, -0.2])  # m/s^2 on each actuator
+    t = np.linspace(0.0, 12.0, 2401)
+    _, y, _ = signal.lsim(signal.StateSpace(ss.A, ss.B, ss.C, ss.D), np.tile(u0, (t.size, 1)), t)
+    for l_, (w, z) in enumerate(zip([2.0, 5.0], [0.1, 0.3], strict=True)):
+        force = float(TWO_MODES.input_gains[l_] @ u0)  # sum_k b^l_k a_k
+        q, q_rate = damped_step(w, z, t)
+        np.testing.assert_allclose(y[:, 2 * l_], force / w**2 * q, atol=1e-6 * abs(force))
+        np.testing.assert_allclose(y[:, 2 * l_ + 1], force / w**2 * q_rate, atol=1e-6)
+    # DC gain -C A^-1 B: b^l_k / w_l^2 on the positions
+    dc = -ss.C @ np.linalg.solve(ss.A, ss.B)
+    np.testing.assert_allclose(dc[[0, 2]], TWO_MODES.input_gains / np.array([[4.0], [25.0]]))
+
+
+def test_statespace_impulse_response_matches_the_simulated_crane():
+    """A velocity step dv of the trolley is an acceleration impulse of area dv."""
+    signal = pytest.importorskip("scipy.signal")
+    kwargs = {"damping_ratio": 0.05, "cable_length": 1.245}
+    env, t, theta = velocity_step_response(kwargs, "trolley", dv=0.05, duration=6.0)
+    ss = env.modal_model().to_statespace()
+    _, y = signal.impulse(signal.StateSpace(ss.A, ss.B, ss.C, ss.D), T=np.concatenate([[0], t]))
+    predicted = 0.05 * y[1:]
+    assert np.max(np.abs(theta - predicted)) < 0.01 * np.max(np.abs(theta))
+
+
+def test_statespace_as_python_control_system():
+    control = pytest.importorskip("control")
+    sys_ = TWO_MODES.to_statespace(as_control=True)
+    assert isinstance(sys_, control.StateSpace)
+    assert sys_.isctime()
+    np.testing.assert_allclose(by_value(sys_.poles()), hand_poles([2.0, 5.0], [0.1, 0.3]))
+    assert sys_.state_labels == ["q_low", "qdot_low", "q_high", "qdot_high"]
+    assert sys_.input_labels == ["a_trolley", "a_bridge"]
+    assert sys_.output_labels == ["q_low", "q_high"]
+    np.testing.assert_allclose(
+        control.dcgain(sys_), TWO_MODES.input_gains / np.array([[4.0], [25.0]]), rtol=1e-12
+    )
+    # the step response of one input through python-control: the closed form
+    t = np.linspace(0.0, 10.0, 1001)
+    response = control.step_response(sys_, t, input=1)
+    outputs = np.asarray(response.outputs).reshape(2, t.size)  # (outputs, times)
+    for l_, (w, z) in enumerate(zip([2.0, 5.0], [0.1, 0.3], strict=True)):
+        q, _ = damped_step(w, z, t)
+        gain = TWO_MODES.input_gains[l_, 1] / w**2
+        np.testing.assert_allclose(outputs[l_], gain * q, atol=1e-6)
+    named = TWO_MODES.to_statespace("rate").to_control(name="crane")
+    assert named.name == "crane" and named.output_labels == ["qdot_low", "qdot_high"]
+
+
+def test_statespace_without_python_control_says_how_to_install_it(monkeypatch):
+    monkeypatch.setitem(sys.modules, "control", None)  # import control raises
+    with pytest.raises(ImportError, match="pip install control"):
+        TWO_MODES.to_statespace(as_control=True)
+    assert isinstance(TWO_MODES.to_statespace(), StateSpaceArrays)  # the arrays need nothing
+
+
+@pytest.mark.parametrize(
+    "kwargs, name",
+    [
+        ({"output": "velocity"}, "output"),
+        ({"output": 0}, "output"),
+        ({"as_control": "yes"}, "as_control"),
+        ({"as_control": 1}, "as_control"),
+    ],
+)
+def test_statespace_bad_arguments_raise_value_error(kwargs, name):
+    with pytest.raises(ValueError, match=name):
+        TWO_MODES.to_statespace(**kwargs)
+
+
+def test_statespace_arrays_are_frozen_and_checked():
+    ss = TWO_MODES.to_statespace()
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        ss.A = np.eye(4)  # type: ignore[misc]
+    with pytest.raises(ValueError, match="read-only"):
+        ss.B[1, 0] = 7.0
+    with pytest.raises(ValueError, match="C must have shape"):
+        StateSpaceArrays(ss.A, ss.B, np.eye(3), ss.D, ss.state_names, ss.input_names, ("y",))
+    with pytest.raises(ValueError, match="input_names must be 2 unique names"):
+        StateSpaceArrays(ss.A, ss.B, ss.C, ss.D, ss.state_names, ("u", "u"), ss.output_names)
+    twins = ModalModel([1.0, 2.0], [0.0, 0.0], [[1.0], [1.0]], ["x"], ["m", "m"])
+    assert twins.to_statespace().output_names == ("q_mode0", "q_mode1")
