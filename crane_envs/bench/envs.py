@@ -62,6 +62,15 @@ ENVS = {
     "crane_envs/BeamSpringMass-v0": "10 substeps of 1 ms per 10 ms step",
 }
 SIZES = (8, 64, 256)
+GUSTS: dict[str, Any] = {
+    "wind_speed": 2.8,
+    "turbulence": "kaimal",
+    "turbulence_intensity": 0.2,
+    "turbulence_length_scale": 6.8,
+}
+"""The wind of the benchmark's gusty rows: the ``wind`` scenario set's strongest."""
+WINDY = ("crane_envs/PlanarCrane-v0", "crane_envs/TowerCrane-v0")
+"""The envs with wind, timed calm and gusty."""
 
 
 def steps_per_second(env_id: str, n_steps: int, seed: int = 0, **kwargs: Any) -> float:
@@ -87,14 +96,16 @@ def has_vector_env(env_id: str) -> bool:
     return gym.spec(env_id).vector_entry_point is not None
 
 
-def vector_steps_per_second(env_id: str, num_envs: int, n_steps: int, seed: int = 0) -> float:
+def vector_steps_per_second(
+    env_id: str, num_envs: int, n_steps: int, seed: int = 0, **kwargs: Any
+) -> float:
     """Env steps per second (``num_envs`` per call) of the native vector env of ``env_id``.
 
     Over ``n_steps`` env steps, and at least one whole episode and the
     autoreset after it (as the single-env timing, whose ``n_steps`` span
     several episodes and their resets).
     """
-    env = gym.make_vec(env_id, num_envs=num_envs, vectorization_mode="vector_entry_point")
+    env = gym.make_vec(env_id, num_envs=num_envs, vectorization_mode="vector_entry_point", **kwargs)
     env.reset(seed=seed)
     env.action_space.seed(seed)
     unwrapped: Any = env.unwrapped
@@ -274,6 +285,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         "--sizes", nargs="*", type=int, default=list(SIZES), help="vector env sizes"
     )
     parser.add_argument("--no-accuracy", action="store_true", help="skip the accuracy figures")
+    parser.add_argument(
+        "--no-wind", action="store_true", help="skip the cranes' gusty rows (wind's cost)"
+    )
     args = parser.parse_args(argv)
     return _run(args)
 
@@ -285,6 +299,12 @@ def _run(args: argparse.Namespace) -> int:
     # the vector columns only where an env registers a native vector env
     sizes = list(args.sizes) if any(has_vector_env(e) for e in envs) else []
     columns = ["single", *(f"N={n}" for n in sizes)]
+    # (row label, env id, kwargs): every env calm, the cranes in gusts too
+    cases: list[tuple[str, str, dict[str, Any]]] = []
+    for env_id in envs:
+        cases.append((env_id.split("/")[-1], env_id, {}))
+        if env_id in WINDY and not args.no_wind:
+            cases.append((f"{env_id.split('/')[-1]} (gusts)", env_id, GUSTS))
     rates: dict[tuple[str, str], list[float]] = {}
     ratios: dict[tuple[str, str], list[float]] = {}
     cart: list[float] = []
@@ -299,14 +319,17 @@ def _run(args: argparse.Namespace) -> int:
         seed = args.seed + r
         p = steps_per_second("CartPole-v1", args.steps, seed)
         cart.append(p)
-        for env_id in envs:
-            runs: list[tuple[str, float]] = [("single", steps_per_second(env_id, args.steps, seed))]
+        for label, env_id, kwargs in cases:
+            runs: list[tuple[str, float]] = [
+                ("single", steps_per_second(env_id, args.steps, seed, **kwargs))
+            ]
             if has_vector_env(env_id):
                 for n in sizes:
-                    runs.append((f"N={n}", vector_steps_per_second(env_id, n, args.steps, seed)))
+                    rate = vector_steps_per_second(env_id, n, args.steps, seed, **kwargs)
+                    runs.append((f"N={n}", rate))
             for col, rate in runs:
-                rates.setdefault((env_id, col), []).append(rate)
-                ratios.setdefault((env_id, col), []).append(rate / p)
+                rates.setdefault((label, col), []).append(rate)
+                ratios.setdefault((label, col), []).append(rate / p)
     cart_rate = statistics.median(cart)
     lines = [
         f"CartPole-v1 (single env): {_fmt(cart_rate)} steps/s (median of {args.rounds} rounds)",
@@ -317,20 +340,37 @@ def _run(args: argparse.Namespace) -> int:
         "| env | " + " | ".join(columns) + " | peak Python memory (MiB) |",
         "|---|" + "---|" * (len(columns) + 1),
     ]
-    for env_id in envs:
+    costs: list[str] = []
+    for label, env_id, kwargs in cases:
         cells = []
         for col in columns:
-            if (env_id, col) in rates:
-                rate = statistics.median(rates[(env_id, col)])
-                ratio = statistics.median(ratios[(env_id, col)])
+            if (label, col) in rates:
+                rate = statistics.median(rates[(label, col)])
+                ratio = statistics.median(ratios[(label, col)])
                 cells.append(f"{_fmt(rate)} ({ratio:.2f}x)")
             else:
                 cells.append("-")
         vec = has_vector_env(env_id)
-        mem = peak_memory(env_id, max(sizes) if vec and sizes else None)
-        label = f"{max(sizes)} cranes" if vec and sizes else "single"
-        name = env_id.split("/")[-1]
-        lines.append(f"| {name} | " + " | ".join(cells) + f" | {mem:.2f} ({label}) |")
+        if kwargs:
+            mem_cell = "-"
+            calm = env_id.split("/")[-1]
+            # the wind's cost: the gusty rate against the calm one, round by round
+            for col in columns:
+                if (label, col) in rates:
+                    pairs = zip(rates[(label, col)], rates[(calm, col)], strict=True)
+                    cost = statistics.median(1.0 - g / c for g, c in pairs)
+                    costs.append(f"{calm} {col} {100 * cost:+.0f} %")
+        else:
+            mem = peak_memory(env_id, max(sizes) if vec and sizes else None)
+            mem_cell = f"{mem:.2f} ({f'{max(sizes)} cranes' if vec and sizes else 'single'})"
+        lines.append(f"| {label} | " + " | ".join(cells) + f" | {mem_cell} |")
+    if costs:
+        lines += [
+            "",
+            "Gusts: a Kaimal wind of 2.8 m/s mean, intensity 0.2, length scale 6.8 m "
+            "(drawn at every reset). The wind's cost in steps/s against calm air (median over "
+            "the rounds of 1 - gusty/calm): " + ", ".join(costs) + ".",
+        ]
     if warmups:
         lines += [
             "",

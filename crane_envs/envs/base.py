@@ -29,18 +29,26 @@ from crane_envs.checks import (
     PHYSICS_DT_RANGE,
     real,
 )
-from crane_envs.metrics import EpisodeRecorder
+from crane_envs.metrics import (
+    MOVE_ACCELERATION_TOLERANCE,
+    MOVE_POSITION_TOLERANCE,
+    MOVE_SPEED_TOLERANCE,
+    EpisodeRecorder,
+)
 from crane_envs.modal import ModalModel
 from crane_envs.physics.drives import Drive, DriveSpec, drive_spec
+from crane_envs.physics.wind import AIR_DENSITY, LABORATORY, WindSpec, wind_series
 
 if TYPE_CHECKING:
     from typing_extensions import Unpack
 
 __all__ = [
     "DRIVE_DEFAULTS",
+    "WIND_DEFAULTS",
     "CraneEnv",
     "DrivenEnvArgs",
     "EnvArgs",
+    "OutdoorEnvArgs",
     "PulseReference",
     "RawReference",
     "within",
@@ -82,6 +90,44 @@ class DrivenEnvArgs(EnvArgs, total=False):
 
 DRIVE_DEFAULTS: DrivenEnvArgs = {"drive_time_constant": 0.0, "ideal_drive": False}
 """Defaults of the drive arguments of :class:`DrivenEnvArgs` (every env with drives)."""
+
+
+class OutdoorEnvArgs(DrivenEnvArgs, total=False):
+    """:class:`DrivenEnvArgs` and the wind on the payload (:mod:`crane_envs.physics.wind`).
+
+    Each new episode draws its turbulence from the env's random generator
+    (after everything else the episode draws); a calm env draws nothing.
+    """
+
+    wind_speed: float
+    """Mean wind speed (m/s), in [0, 60]; 0 is calm air (no drag at all)."""
+    wind_direction: float
+    """Direction the wind blows toward (rad from +x; the planar crane takes its x part)."""
+    turbulence: str
+    """``"none"``, ``"kaimal"`` or ``"dryden"``: the turbulence spectrum."""
+    turbulence_intensity: float
+    """Standard deviation of the turbulence over the mean speed, in [0, 1]."""
+    turbulence_length_scale: float
+    """Integral length scale of the turbulence (m), in (0, 1000]."""
+    payload_area: float
+    """The payload's frontal area (m^2), in [0, 100]."""
+    drag_coefficient: float
+    """The payload's drag coefficient, in [0, 5]."""
+    air_density: float
+    """kg/m^3, in (0, 2]."""
+
+
+WIND_DEFAULTS: OutdoorEnvArgs = {
+    "wind_speed": 0.0,
+    "wind_direction": 0.0,
+    "turbulence": "none",
+    "turbulence_intensity": 0.0,
+    "turbulence_length_scale": 10.0,
+    "payload_area": LABORATORY.payload_area,
+    "drag_coefficient": LABORATORY.drag_coefficient,
+    "air_density": AIR_DENSITY,
+}
+"""Defaults of the wind arguments of :class:`OutdoorEnvArgs`: calm, a laboratory payload."""
 
 
 class RawReference(Protocol):
@@ -236,7 +282,7 @@ class CraneEnv(gym.Env):
     sets its own (the benchmark models: 1000, millimetres).
     """
 
-    def __init__(self, **settings: Unpack[DrivenEnvArgs]) -> None:
+    def __init__(self, **settings: Unpack[OutdoorEnvArgs]) -> None:
         """Check and keep the shared arguments: ``settings`` over the family's :attr:`DEFAULTS`.
 
         Raises
@@ -314,6 +360,21 @@ class CraneEnv(gym.Env):
             args.get("drive_time_constant", 0.0),
             args.get("ideal_drive", False),
         )
+        self.wind: WindSpec | None = None
+        """The wind on the payload (:class:`OutdoorEnvArgs`), None for an env without wind."""
+        if "wind_speed" in self.DEFAULTS:
+            w: Any = args
+            self.wind = WindSpec(
+                mean_speed=w["wind_speed"],
+                direction=w["wind_direction"],
+                turbulence=w["turbulence"],
+                intensity=w["turbulence_intensity"],
+                length_scale=w["turbulence_length_scale"],
+                payload_area=w["payload_area"],
+                drag_coefficient=w["drag_coefficient"],
+                air_density=w["air_density"],
+            )
+        self._wind_now: list[Any] = []
 
     def _drive(
         self,
@@ -400,6 +461,14 @@ class CraneEnv(gym.Env):
         self.drive_specs: dict[str, DriveSpec] = {n: drive_specs[n] for n in self.input_names}
         """The drive of each input (speed and acceleration limits, lag, ideal)."""
         self._max_speed = [float(drive_specs[n].max_speed) for n in self.input_names]
+        specs = [drive_specs[n] for n in self.input_names]
+        self._still_tolerances = (
+            [MOVE_SPEED_TOLERANCE * d.max_speed for d in specs],
+            [
+                math.inf if d.ideal else MOVE_ACCELERATION_TOLERANCE * d.max_acceleration
+                for d in specs
+            ],
+        )
         self.action_space = spaces.Box(-1.0, 1.0, shape=(len(act),), dtype=np.float32)
         self._action_shape = (len(act),)
         self._last_action = [0.0] * len(act)
@@ -470,11 +539,48 @@ class CraneEnv(gym.Env):
         return self.model._drive_list  # type: ignore[attr-defined]
 
     def _drives_still(self) -> bool:
-        """Whether every drive's velocity is zero (``Drive.is_still``, inlined for speed)."""
-        for d in self._drives():
-            if d.velocity != 0.0 or d.pending_jump != 0.0:
+        """Whether every drive is still within the move's tolerances (:mod:`crane_envs.metrics`)."""
+        for d, v_tol, a_tol in zip(self._drives(), *self._still_tolerances, strict=True):
+            v = d.velocity
+            if v != 0.0 and (abs(v) > v_tol or abs(d.acceleration) > a_tol):
+                return False
+            if d.pending_jump != 0.0:
                 return False
         return True
+
+    def _set_wind(self) -> None:
+        """Draw the episode's wind (after ``_build``) and give it to the model."""
+        spec = self.wind
+        if spec is None:
+            return
+        model: Any = self.model  # type: ignore[attr-defined]
+        batch = model.batch
+        if spec.calm:
+            self._wind_now = [0.0] if batch.WIND_AXES == 1 else [np.zeros(2)]
+            return
+        speed = wind_series(spec, self.episode_duration, self.control_dt, self.np_random)
+        c, s_ = math.cos(spec.direction), math.sin(spec.direction)
+        if batch.WIND_AXES == 1:
+            samples = speed * c
+            self._wind_now = samples.tolist()
+        else:
+            samples = np.stack([speed * c, speed * s_], axis=1)
+            self._wind_now = list(samples)
+        batch.set_wind(0, samples)
+
+    @property
+    def wind_series(self) -> np.ndarray:
+        """The episode's wind velocity samples (m/s), one per control step from 0.
+
+        Shape ``(m,)`` along the planar crane's rail, ``(m, 2)`` (x, y) for the
+        tower; linearly interpolated within a control step, the last held
+        after the end. Zeros in calm air.
+        """
+        model: Any = self.model  # type: ignore[attr-defined]
+        if model is None:
+            raise RuntimeError("call reset() before reading wind_series")
+        samples = model.batch.wind_samples[0]
+        return samples[:, 0].copy() if samples.shape[1] == 1 else samples.copy()
 
     def _drive_effort(self) -> float:
         """Total velocity change of every drive so far (m/s, rad/s)."""
@@ -574,11 +680,16 @@ class CraneEnv(gym.Env):
             known = sorted(self.RESET_OPTIONS)
             raise ValueError(f"unknown reset options {sorted(bad)}; known: {known}")
         self._build(opts)
+        self._set_wind()
         self._reference_duration = max((r.duration for r in self._references), default=0.0)
         self._trace = []
         obs = self._observation()
         amp = self._swing()
-        at_rest = self._reference_duration == 0.0 and self._drives_still()
+        at_rest = (
+            self._reference_duration == 0.0
+            and self._drives_still()
+            and self._position_error() <= MOVE_POSITION_TOLERANCE
+        )
         self._recorder.record(0.0, amp, at_rest, False, self._mode_swings())
         info = {"swing_amplitude": amp, "reference_duration": self._reference_duration}
         if self.render_mode == "human":
@@ -633,7 +744,11 @@ class CraneEnv(gym.Env):
         reason = self._termination_reason()
         terminated = reason is not None
         truncated = not terminated and self._time >= self.episode_duration - 1e-9
-        at_rest = self._time >= self._reference_duration and self._drives_still()
+        at_rest = (
+            self._time >= self._reference_duration
+            and err <= MOVE_POSITION_TOLERANCE
+            and self._drives_still()
+        )
         rec = self._recorder  # EpisodeRecorder.record, inlined on the hot path
         rec.times.append(self._time)
         rec.amplitudes.append(amp)
@@ -643,6 +758,10 @@ class CraneEnv(gym.Env):
         if rec.mode_names:
             rec.modes.append(self._mode_swings())
         info: dict[str, Any] = {"swing_amplitude": amp, "reward_terms": terms}
+        if self.wind is not None:
+            wind = self._wind_now
+            now = wind[min(self._steps, len(wind) - 1)]
+            info["wind_velocity"] = now if type(now) is float else now.copy()
         self._step_info(info)
         if terminated:
             info["termination_reason"] = reason

@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
 
 from crane_envs.checks import distance_range as _range
 from crane_envs.checks import reset_option as _option
-from crane_envs.envs.base import CraneEnv, PulseReference, within
+from crane_envs.envs.base import WIND_DEFAULTS, CraneEnv, OutdoorEnvArgs, PulseReference, within
 from crane_envs.envs.vector import CraneVectorEnv, termination
 from crane_envs.modal import ModalModel
 from crane_envs.physics.planar import (
@@ -20,11 +20,10 @@ from crane_envs.physics.planar import (
     modal_decomposition,
     mode_amplitudes,
 )
+from crane_envs.physics.wind import CALM
 
 if TYPE_CHECKING:
     from typing_extensions import Unpack
-
-    from crane_envs.envs.base import DrivenEnvArgs
 
 __all__ = ["PlanarCraneEnv", "PlanarCraneVectorEnv"]
 
@@ -144,6 +143,14 @@ class PlanarCraneEnv(CraneEnv):
     | ``move_distance`` | (0.5, 2.0) m | 0 <= low <= high <= 1e4 | travel distance range |
     | ``hoist_distance`` | (0.0, 0.5) m | 0 <= low <= high <= 1e4 | hoist distance range |
     | ``rail_limits`` | (-3.0, 3.0) m | within ±1e4, low < high | suspension point range |
+    | ``wind_speed`` | 0.0 m/s | [0, 60] | mean wind speed; 0 is calm air (no drag) |
+    | ``wind_direction`` | 0.0 rad | [-1000, 1000] | heading from +x (its x part) |
+    | ``turbulence`` | ``"none"`` | ``"none"``, ``"kaimal"``, ``"dryden"`` | turbulence spectrum |
+    | ``turbulence_intensity`` | 0.0 | [0, 1] | turbulence std / mean speed |
+    | ``turbulence_length_scale`` | 10.0 m | (0, 1000] | integral length scale |
+    | ``payload_area`` | 0.01 m^2 | [0, 100] | frontal area (a 0.1 m cube) |
+    | ``drag_coefficient`` | 1.05 | [0, 5] | the payload's drag coefficient |
+    | ``air_density`` | 1.225 kg/m^3 | (0, 2] | |
     | ``physics_dt``, ``control_dt`` | 0.002 s, 0.02 s | dt | substep, control step |
     | ``episode_duration`` | 20.0 s | > 0, finite | time limit |
     | ``settle_tolerance`` | 0.5 deg (in rad) | > 0, finite | settling threshold |
@@ -177,6 +184,7 @@ class PlanarCraneEnv(CraneEnv):
     """
 
     RESET_OPTIONS = frozenset(("distance", "hoist_distance", "swing"))
+    DEFAULTS: ClassVar[OutdoorEnvArgs] = {**CraneEnv.DEFAULTS, **WIND_DEFAULTS}
 
     def __init__(
         self,
@@ -198,7 +206,7 @@ class PlanarCraneEnv(CraneEnv):
         hoist_max_acceleration: float = 0.5,
         hoist_distance: Sequence[float] = (0.0, 0.5),
         cable_length_limits: Sequence[float] = (0.3, 3.0),
-        **settings: Unpack[DrivenEnvArgs],
+        **settings: Unpack[OutdoorEnvArgs],
     ) -> None:
         super().__init__(**settings)
         travel = self._drive("", max_speed, max_acceleration)
@@ -217,6 +225,7 @@ class PlanarCraneEnv(CraneEnv):
             hook_mass=hook_mass,
             rigging_length=rigging_length,
             rail_limits=rail_limits,  # type: ignore[arg-type]
+            wind=self.wind or CALM,
         )
         self.move_distance = _range("move_distance", move_distance)
         self.hoist_distance = _range("hoist_distance", hoist_distance)

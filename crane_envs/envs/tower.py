@@ -10,7 +10,7 @@ import numpy as np
 
 from crane_envs.checks import MAX_POSITION, real
 from crane_envs.checks import distance_range as _range
-from crane_envs.envs.base import CraneEnv, DrivenEnvArgs, PulseReference, within
+from crane_envs.envs.base import WIND_DEFAULTS, CraneEnv, OutdoorEnvArgs, PulseReference, within
 from crane_envs.envs.vector import CraneVectorEnv, termination
 from crane_envs.modal import ModalModel
 from crane_envs.physics import tower as phys_tower
@@ -20,6 +20,7 @@ from crane_envs.physics.tower import (
     TowerCraneConfig,
     TowerCraneModel,
 )
+from crane_envs.physics.wind import CALM
 
 if TYPE_CHECKING:
     from typing_extensions import Unpack
@@ -163,6 +164,14 @@ class TowerCraneEnv(CraneEnv):
     | ``radius_limits`` | (0.2, 1.5) m | within [0, 1000], low < high | trolley travel |
     | ``cable_length_limits`` | (0.3, 2.5) m | within [0.001, 1000], low < high | hoist range |
     | ``workspace`` | (-3, 3) m | within ±1e4, low < high | base range in x and y |
+    | ``wind_speed`` | 0.0 m/s | [0, 60] | mean wind speed; 0 is calm air (no drag) |
+    | ``wind_direction`` | 0.0 rad | [-1000, 1000] | wind's heading from +x |
+    | ``turbulence`` | ``"none"`` | ``"none"``, ``"kaimal"``, ``"dryden"`` | turbulence spectrum |
+    | ``turbulence_intensity`` | 0.0 | [0, 1] | turbulence std / mean speed |
+    | ``turbulence_length_scale`` | 10.0 m | (0, 1000] | integral length scale |
+    | ``payload_area`` | 0.01 m^2 | [0, 100] | frontal area (a 0.1 m cube) |
+    | ``drag_coefficient`` | 1.05 | [0, 5] | the payload's drag coefficient |
+    | ``air_density`` | 1.225 kg/m^3 | (0, 2] | |
     | ``physics_dt``, ``control_dt`` | 0.02 s, 0.02 s | dt | substep, control step (below) |
     | ``episode_duration`` | 20.0 s | > 0, finite | time limit |
     | ``settle_tolerance`` | 0.5 deg (rad) | > 0, finite | settling threshold |
@@ -213,7 +222,11 @@ class TowerCraneEnv(CraneEnv):
         )
     )
 
-    DEFAULTS: ClassVar[DrivenEnvArgs] = {**CraneEnv.DEFAULTS, "physics_dt": 0.02}
+    DEFAULTS: ClassVar[OutdoorEnvArgs] = {
+        **CraneEnv.DEFAULTS,
+        **WIND_DEFAULTS,
+        "physics_dt": 0.02,
+    }
 
     def __init__(
         self,
@@ -240,7 +253,7 @@ class TowerCraneEnv(CraneEnv):
         radius_limits: Sequence[float] = (0.2, 1.5),
         cable_length_limits: Sequence[float] = (0.3, 2.5),
         workspace: Sequence[float] = (-3.0, 3.0),
-        **settings: Unpack[DrivenEnvArgs],
+        **settings: Unpack[OutdoorEnvArgs],
     ) -> None:
         super().__init__(**settings)
         specs = {
@@ -266,6 +279,7 @@ class TowerCraneEnv(CraneEnv):
             radius_limits=radius_limits,  # type: ignore[arg-type]
             cable_length_limits=cable_length_limits,  # type: ignore[arg-type]
             workspace=workspace,  # type: ignore[arg-type]
+            wind=self.wind or CALM,
         )
         if isinstance(base_direction, str):
             if base_direction not in ("perpendicular", "random"):

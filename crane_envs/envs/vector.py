@@ -11,11 +11,6 @@ autoreset (the step after an episode ends resets that env, ignores its
 action and returns its first observation with reward 0) and per-env seeding
 (``reset(seed=s)`` seeds env ``i`` with ``s + i``; a list gives each its own).
 
-With numba installed (the ``fast`` extra), the tower's vector env runs its
-common substep and its swing figures as compiled loops over the cranes
-(:mod:`crane_envs.physics.jit`), the same formulas and the same results;
-without it, numpy operations over the cranes.
-
 One implementation serves both kinds of env: the vector env keeps one single
 env per crane, which draws each new episode (``reset``: the move, the raw
 reference, the initial state, from that env's own random generator) and
@@ -43,7 +38,12 @@ from gymnasium.vector.utils import batch_space
 from numpy.typing import NDArray
 
 from crane_envs.envs.base import CraneEnv, real_array, reward_terms
-from crane_envs.metrics import episode_metrics
+from crane_envs.metrics import (
+    MOVE_ACCELERATION_TOLERANCE,
+    MOVE_POSITION_TOLERANCE,
+    MOVE_SPEED_TOLERANCE,
+    episode_metrics,
+)
 
 __all__ = ["CraneVectorEnv", "termination"]
 
@@ -130,6 +130,7 @@ class CraneVectorEnv(VectorEnv):
         self.n_substeps: int = e0.n_substeps
         self.episode_duration: float = e0.episode_duration
         self.mode_names: tuple[str, ...] = e0.mode_names
+        self._wind = e0.wind
         self._act_index = list(e0._act_index)
         # the step's constants as 0-d arrays (numpy operates faster with them than with floats)
         self._dt0 = _scalar(e0.control_dt)
@@ -355,7 +356,8 @@ class CraneVectorEnv(VectorEnv):
             truncated &= ~terminated
         at_rest = time >= self._reference_duration
         if np.count_nonzero(at_rest):
-            at_rest &= phys.drives_still()
+            at_rest &= err <= MOVE_POSITION_TOLERANCE
+            at_rest &= phys.drives_still(MOVE_SPEED_TOLERANCE, MOVE_ACCELERATION_TOLERANCE)
         # this step's row of each crane's episode history (one row for all when every
         # crane is as far into its episode as the others: no fancy indexing)
         first = int(steps[0])
@@ -375,6 +377,10 @@ class CraneVectorEnv(VectorEnv):
         if was_clipped is not None:
             self._clipped += was_clipped
         extra = self._step_info()
+        if self._wind is not None:
+            extra["wind_velocity"] = (
+                phys.wind_velocity()[:, 0] if phys.WIND_AXES == 1 else (phys.wind_velocity())
+            )
         ended = terminated | truncated
         if some_reset:
             for i in reset_ids:  # the step of a crane being reset is discarded
@@ -424,7 +430,9 @@ class CraneVectorEnv(VectorEnv):
             masked = resetting is not None
 
             def keep(x: _FloatArray) -> _FloatArray:
-                return np.where(stepped, x, 0.0) if masked else x
+                if not masked:
+                    return x
+                return np.where(stepped if x.ndim == 1 else stepped[:, None], x, 0.0)
 
             infos["swing_amplitude"] = keep(amp)
             infos["_swing_amplitude"] = stepped.copy()

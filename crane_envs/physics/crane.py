@@ -35,6 +35,7 @@ from crane_envs.physics.drives import (
     check_drive_specs,
     command_drives,
 )
+from crane_envs.physics.wind import CALM, WindSpec
 
 __all__ = ["GRAVITY", "CraneBatch", "CraneConfig", "FirstCrane", "OneCrane"]
 
@@ -67,6 +68,11 @@ class CraneConfig:
         Hoist range, m.
     gravity : float
         Gravitational acceleration, m/s^2.
+    wind : WindSpec
+        The wind on the payload and the payload's drag
+        (:mod:`crane_envs.physics.wind`); calm by default. The model applies
+        drag only in a wind (``wind.calm`` False): in still air the payload
+        moves without aerodynamic force.
     """
 
     cable_length: float = 1.0
@@ -75,6 +81,7 @@ class CraneConfig:
     physics_dt: float = 0.002
     cable_length_limits: tuple[float, float] = (0.3, 3.0)
     gravity: float = GRAVITY
+    wind: WindSpec = CALM
 
     DRIVES: ClassVar[tuple[str, ...]] = ()
     """The fields that hold a :class:`~crane_envs.physics.drives.DriveSpec` (the subclass's)."""
@@ -104,6 +111,8 @@ class CraneConfig:
                 ),
             },
         )
+        if not isinstance(self.wind, WindSpec):
+            raise ValueError(f"wind must be a WindSpec, got {self.wind!r}")
         set_checked(self, self._checked_fields())
         check_drive_specs(self, self.DRIVES)
 
@@ -136,6 +145,8 @@ class CraneBatch(Generic[C]):
     space: RawSpace
     SCRATCH_ROWS: ClassVar[int]
     """Rows of the work array of the model's kernel (each of shape ``(n, n_substeps)``)."""
+    WIND_AXES: ClassVar[int]
+    """Components of the wind velocity: 1 along the planar crane's rail, 2 for the tower."""
 
     def __init__(self, config: C, n: int) -> None:
         self.config = config
@@ -143,6 +154,81 @@ class CraneBatch(Generic[C]):
         if self.n < 1:
             raise ValueError(f"n must be >= 1, got {n!r}")
         self.dt = config.physics_dt
+        wind = config.wind
+        self.drag_per_mass = np.full(
+            self.n, 0.0 if wind.calm else wind.drag_factor / config.payload_mass
+        )
+        """Each crane's drag factor per unit payload mass :math:`\\tfrac12\\rho C_d A/m` (1/m).
+
+        Zero in calm air: the kernels then apply no drag at all.
+        """
+        self.wind_samples = np.zeros((self.n, 2, self.WIND_AXES))
+        """Each crane's wind velocity samples (m/s), shape ``(n, m, WIND_AXES)``: sample ``k``
+        at ``k`` control steps into the episode, linearly interpolated within a step and
+        held after the last (:meth:`set_wind`)."""
+        self.wind_index = np.zeros(self.n, dtype=np.int64)
+        """Each crane's control steps since its wind samples were set (its sample index)."""
+
+    @property
+    def windy(self) -> bool:
+        """Whether any crane has a wind (a nonzero drag factor)."""
+        return bool(np.any(self.drag_per_mass))
+
+    def set_wind(self, i: int, samples: Any, drag_per_mass: float | None = None) -> None:
+        """Give crane ``i`` its episode's wind velocity samples, one per control step (m/s).
+
+        Parameters
+        ----------
+        i : int
+            The crane.
+        samples : array_like, shape (m,) or (m, WIND_AXES)
+            Wind velocity at ``0, control_dt, 2 control_dt, ...`` (m/s; the
+            planar crane's along its rail, the tower's x and y), m >= 2, finite.
+        drag_per_mass : float, optional
+            Its drag factor per unit payload mass (1/m), in [0, 1e6]; default
+            the configuration's.
+
+        Raises
+        ------
+        ValueError
+            If the samples are not finite or of the wrong shape (nothing changes).
+        """
+        w = np.asarray(samples, dtype=float)
+        axes = self.WIND_AXES
+        if w.ndim == 1 and axes == 1:
+            w = w[:, None]
+        if w.ndim != 2 or w.shape[1] != axes or w.shape[0] < 2:
+            raise ValueError(
+                f"wind samples must have shape (m, {axes}) with m >= 2, got {np.shape(samples)}"
+            )
+        if not np.all(np.isfinite(w)):
+            raise ValueError("wind samples must be finite (a NaN wind never reaches the physics)")
+        k = (
+            self.drag_per_mass[i]
+            if drag_per_mass is None
+            else real("drag_per_mass", drag_per_mass, 0.0, 1e6, unit="1/m")
+        )
+        m = w.shape[0]
+        held = self.wind_samples
+        if m > held.shape[1]:  # grow, holding every crane's last sample
+            grown = np.empty((self.n, m, axes))
+            grown[:, : held.shape[1]] = held
+            grown[:, held.shape[1] :] = held[:, -1:]
+            self.wind_samples = held = grown
+        held[i, :m] = w
+        held[i, m:] = w[-1]
+        self.wind_index[i] = 0
+        self.drag_per_mass[i] = k
+
+    def wind_velocity(self) -> FloatArray:
+        """Each crane's wind velocity now (m/s), shape ``(n, WIND_AXES)``."""
+        last = self.wind_samples.shape[1] - 1
+        return self.wind_samples[np.arange(self.n), np.minimum(self.wind_index, last)]
+
+    def _load_wind(self, i: int, other: CraneBatch[Any], j: int) -> None:
+        """Give crane ``i`` the wind, drag and sample index of crane ``j`` of ``other``."""
+        self.set_wind(i, other.wind_samples[j], float(other.drag_per_mass[j]))
+        self.wind_index[i] = other.wind_index[j]
 
     def _set_drives(
         self, specs: Mapping[str, DriveSpec], limits: Mapping[str, tuple[float, float]]
@@ -202,9 +288,11 @@ class CraneBatch(Generic[C]):
         """The drives' table (input-major: drive ``j`` of crane ``i`` is row ``j * n + i``)."""
         return self.drive_batch.table
 
-    def drives_still(self) -> NDArray[np.bool_]:
-        """Whether every drive of each crane is still (velocity zero, no end stop pending)."""
-        return self.drive_batch.still()
+    def drives_still(
+        self, speed_tolerance: float = 0.0, acceleration_tolerance: float = 0.0
+    ) -> NDArray[np.bool_]:
+        """Whether every drive of each crane is still (:meth:`DriveBatch.still`'s tolerances)."""
+        return self.drive_batch.still(speed_tolerance, acceleration_tolerance)
 
     def effort(self) -> list[FloatArray]:
         """Each drive's velocity variation so far (m/s or rad/s), in input order."""

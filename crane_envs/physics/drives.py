@@ -372,14 +372,15 @@ class DriveColumns:
 
     Attributes
     ----------
-    position, velocity, command, velocity_variation, pending_jump : ndarray, shape (n,)
-        Views (writes go to the table); m or rad, m/s or rad/s.
+    position, velocity, acceleration, command, velocity_variation, pending_jump : ndarray
+        Views, shape (n,) (writes go to the table); m or rad, m/s or rad/s, m/s^2 or rad/s^2.
     """
 
     def __init__(self, table: DriveTable, start: int, n: int) -> None:
         rows = table.rows[start : start + n]
         self.position = rows[:, POSITION]
         self.velocity = rows[:, VELOCITY]
+        self.acceleration = rows[:, ACCELERATION]
         self.command = rows[:, COMMAND]
         self.velocity_variation = rows[:, VARIATION]
         self.pending_jump = rows[:, PENDING_JUMP]
@@ -437,11 +438,25 @@ class DriveBatch:
             vmax = drive.spec.max_speed
             np.minimum(np.maximum(cmd, -vmax), vmax, out=drive.command)
 
-    def still(self) -> NDArray[np.bool_]:
-        """Whether every drive of each crane is still (velocity zero, no end stop pending)."""
+    def still(self, speed_tolerance: float = 0.0, acceleration_tolerance: float = 0.0) -> Any:
+        """Whether every drive of each crane is still, shape ``(n,)`` (bool).
+
+        Still: no end stop pending and the velocity zero, or the speed within
+        ``speed_tolerance`` of the drive's top speed and the acceleration (over
+        the last substep) within ``acceleration_tolerance`` of its limit (a
+        fraction each; an ideal drive has no acceleration limit); with the
+        default zeros, velocity exactly zero.
+        """
         still = np.ones(self.n, dtype=bool)
         for d in self.inputs:
-            still &= (d.velocity == 0.0) & (d.pending_jump == 0.0)
+            spec = d.spec
+            stopped = d.velocity == 0.0
+            if speed_tolerance != 0.0:
+                slow = np.abs(d.velocity) <= speed_tolerance * spec.max_speed
+                if not spec.ideal:
+                    slow &= np.abs(d.acceleration) <= acceleration_tolerance * spec.max_acceleration
+                stopped |= slow
+            still &= stopped & (d.pending_jump == 0.0)
         return still
 
     def effort(self) -> list[FloatArray]:

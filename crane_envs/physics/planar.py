@@ -44,6 +44,13 @@ ratio (for the single pendulum :math:`F = -2 \zeta \sqrt{g/l}\, m\, v_t`,
 with :math:`v_t` the payload velocity across the cable relative to the
 trolley).
 
+Wind (:mod:`crane_envs.physics.wind`) blows along the rail and pulls the
+payload (not the hook) with the drag :func:`payload_drag` of the air's
+velocity relative to the payload's absolute one (its vertical velocity
+included), computed at each substep's start from the body's velocity, the
+trolley's and the wind interpolated within the control step; in calm air
+no drag is applied.
+
 One implementation
 ------------------
 :class:`PlanarCraneBatch` is the model: ``n`` cranes of one configuration in
@@ -88,6 +95,7 @@ from crane_envs.physics.chipmunk import RawSpace, space_step
 from crane_envs.physics.crane import GRAVITY, CraneBatch, CraneConfig, FirstCrane, OneCrane
 from crane_envs.physics.drives import POSITION, VELOCITY, DriveSpec, profile
 from crane_envs.physics.jit import jit
+from crane_envs.physics.wind import DRAG_RELAXATION_LIMIT
 
 __all__ = [
     "GRAVITY",
@@ -100,6 +108,7 @@ __all__ = [
     "modal_decomposition",
     "mode_amplitudes",
     "observe_cranes",
+    "payload_drag",
     "step_cranes",
 ]
 
@@ -114,6 +123,22 @@ FloatArray = NDArray[np.float64]
 def link_rate(dx: float, dy: float, dvx: float, dvy: float) -> float:
     """Return a link's angular rate (rad/s) from its offset and relative velocity (m, m/s)."""
     return (dx * dvy - dy * dvx) / (dx * dx + dy * dy)
+
+
+@jit
+def payload_drag(
+    air: float, vx: float, vy: float, factor: float, limit: float
+) -> tuple[float, float]:
+    r"""Drag (N) on a payload moving at ``(vx, vy)`` (m/s, absolute) in a wind ``air`` along x.
+
+    :math:`F = k\,|v_{rel}|\,v_{rel}` with :math:`v_{rel} = (w - v_x, -v_y)` and
+    ``factor`` :math:`k = \tfrac12 \rho C_d A` (kg/m; :mod:`crane_envs.physics.wind`),
+    its coefficient :math:`k|v_{rel}|` at most ``limit`` (kg/s; see
+    :data:`~crane_envs.physics.wind.DRAG_RELAXATION_LIMIT`).
+    """
+    rx, ry = air - vx, -vy
+    c = min(factor * math.sqrt(rx * rx + ry * ry), limit)
+    return c * rx, c * ry
 
 
 @jit
@@ -408,6 +433,9 @@ def step_cranes(
     scratch: FloatArray,
     damping: FloatArray,
     frame_acc: FloatArray,
+    wind: FloatArray,
+    wind_index: NDArray[np.int64],
+    drag: FloatArray,
 ) -> None:
     """Advance ``n`` planar cranes ``n_substeps`` substeps of ``dt`` s with their commands held.
 
@@ -422,13 +450,23 @@ def step_cranes(
     address, ``scratch`` a work array of shape ``(5, n, n_substeps)``,
     ``damping`` one of shape ``(n, 4)`` (the double pendulum's damping
     matrices) and ``frame_acc`` receives each trolley's acceleration over the
-    last substep (m/s^2).
+    last substep (m/s^2). ``wind`` (``(n, m, 1)``) holds each crane's wind
+    samples along the rail (m/s, one per control step, ``wind_index`` the
+    step's; advanced here) and ``drag`` each crane's drag factor per unit
+    payload mass (1/m): a crane with a nonzero one feels the drag
+    :func:`payload_drag` at each substep's start, with the wind interpolated
+    linearly within the control step; ``scratch`` then has 6 rows (the last
+    receives the trolley's velocity at each substep's start).
     """
     zeta, g, payload_mass, hook_mass, rigging_length, cable_length = params
     jumps, accels, lengths = scratch[0], scratch[1], scratch[2]
     pj, pa = scratch[3], scratch[4]
     t0, t1 = travel
+    last_sample = wind.shape[1] - 1
     for i in range(n):
+        if drag[i] != 0.0:  # the trolley's velocity before the step, for the drag
+            v0 = rows[t0 * n + i, VELOCITY]
+            scratch[5, i, 0] = v0 if t1 < 0 else v0 + rows[t1 * n + i, VELOCITY]
         profile(rows, t0 * n + i, n_substeps, dt, jumps[i], accels[i])
         if t1 >= 0:
             profile(rows, t1 * n + i, n_substeps, dt, pj[i], pa[i])
@@ -454,6 +492,12 @@ def step_cranes(
             c = double_pendulum_damping(length, rigging_length, hook_mass, payload_mass, g, zeta)
             for q in range(4):
                 damping[i, q] = c[q]
+        if drag[i] != 0.0:  # the trolley's velocity at each substep's start (after its jump)
+            v = scratch[5, i, 0]
+            for s in range(n_substeps):
+                v = v + jumps[i, s]
+                scratch[5, i, s] = v
+                v = v + accels[i, s] * dt
     two_zeta = 2.0 * zeta
     neg_m0, neg_m1 = neg_masses
     for s in range(n_substeps):
@@ -489,9 +533,26 @@ def step_cranes(
                 force[i, 0] = neg_m0 * acc
                 if n_links == 2:
                     force[n + i, 0] = neg_m1 * acc
+            if drag[i] != 0.0:
+                k = wind_index[i]
+                w0 = wind[i, min(k, last_sample), 0]
+                w1 = wind[i, min(k + 1, last_sample), 0]
+                b = (n_links - 1) * n + i
+                if zeta == 0.0:
+                    force[b, 1] = 0.0
+                fx, fy = payload_drag(
+                    w0 + (w1 - w0) * (s / n_substeps),
+                    scratch[5, i, s] + velocity[b, 0],
+                    velocity[b, 1],
+                    drag[i] * payload_mass,
+                    DRAG_RELAXATION_LIMIT * payload_mass / dt,
+                )
+                force[b, 0] = force[b, 0] + fx
+                force[b, 1] = force[b, 1] + fy
         space_step(space, dt)
     for i in range(n):
         frame_acc[i] = accels[i, n_substeps - 1]
+        wind_index[i] = wind_index[i] + 1
 
 
 @jit
@@ -548,7 +609,8 @@ class PlanarCraneBatch(CraneBatch[PlanarCraneConfig]):
     is link ``link`` (hook or payload) of crane ``i``, and so are the joints.
     """
 
-    SCRATCH_ROWS = 5
+    SCRATCH_ROWS = 6
+    WIND_AXES = 1
 
     def __init__(self, config: PlanarCraneConfig, n: int) -> None:
         super().__init__(config, n)
@@ -701,6 +763,7 @@ class PlanarCraneBatch(CraneBatch[PlanarCraneConfig]):
             sp.distance[b] = osp.distance[ob]
             sp.impulse[b] = 0.0
         self.drive_batch.copy_crane(i, other.drive_batch, j)
+        self._load_wind(i, other, j)
         self.frame_acceleration[i] = other.frame_acceleration[j]
         self.angles[:, i] = other.angles[:, j]
         self.rates[:, i] = other.rates[:, j]
@@ -727,6 +790,9 @@ class PlanarCraneBatch(CraneBatch[PlanarCraneConfig]):
             scratch,
             self._damping,
             self.frame_acceleration,
+            self.wind_samples,
+            self.wind_index,
+            self.drag_per_mass,
         )
         self._observe()
 

@@ -37,6 +37,12 @@ Public API
 - rotating mobile tower crane (3-D, ``z`` up; see that section):
   :func:`tower_suspension`, :func:`simulate_spherical_pendulum` ->
   :class:`SphericalPendulumSolution`
+- wind: every ``simulate_*`` function takes ``wind`` (the air velocity, a
+  callable such as :class:`SampledWind`, or a constant) and ``drag_per_mass``
+  (:math:`\kappa = k_d/m` in 1/m, :math:`k_d = \tfrac12\rho C_d A` in kg/m):
+  the quadratic drag :math:`\kappa|u|u` per unit payload mass, with
+  :math:`u` the air velocity minus the payload's absolute velocity. Without
+  drag (the default) the calm equations are integrated exactly as before.
 """
 
 from __future__ import annotations
@@ -70,9 +76,11 @@ __all__ = [
     "LinearizedDoublePendulum",
     "MotionProfile",
     "PendulumSolution",
+    "SampledWind",
     "ScalarProfile",
     "SphericalPendulumSolution",
     "SuspensionProfile",
+    "WindProfile",
     "double_pendulum_energy",
     "double_pendulum_frequencies",
     "double_pendulum_linear_matrices",
@@ -322,6 +330,149 @@ def _link_end(length: str, angle: str, axis: str, doc: str) -> property:
 
 
 # --------------------------------------------------------------------------- #
+# Wind drag on the payload
+# --------------------------------------------------------------------------- #
+#: Air velocity ``t -> w`` (m/s): a number (the along-rail x component) for the
+#: planar models, a pair ``(w_x, w_y)`` (horizontal) for the tower crane.
+WindProfile = Callable[[float], npt.ArrayLike]
+
+
+@dataclass(frozen=True, eq=False)
+class SampledWind:
+    r"""A wind velocity series sampled at a fixed step, interpolated linearly (``t -> w``).
+
+    The samples :math:`w_k` are taken at :math:`t_k = t_0 + k\,\Delta t`,
+    :math:`k = 0 \dots m-1`; in between the velocity is interpolated linearly,
+    before :math:`t_0` and after :math:`t_{m-1}` it is held:
+
+    .. math::
+
+        w(t) = w_k + (w_{k+1} - w_k)\,\frac{t - t_k}{\Delta t},
+        \qquad t_k \le t < t_{k+1} .
+
+    This is how the envs' wind series (``env.unwrapped.wind_series``, sampled
+    at the control step) is meant to be read. Given as ``wind`` to a
+    ``simulate_*`` function with drag, its sample times inside the span are
+    added to the ``breakpoints`` (the wind has a corner at each of them).
+
+    Parameters
+    ----------
+    samples : array_like
+        Air velocity samples (m/s): shape (m,) for the planar models (the
+        along-rail x component), (m, 2) for the tower crane
+        (:math:`w_x, w_y`); finite, ``m >= 1``.
+    dt : float
+        Sampling step :math:`\Delta t` (s, > 0).
+    t0 : float, optional
+        Time of the first sample (s, default 0).
+
+    Examples
+    --------
+    >>> wind = SampledWind([0.0, 2.0, 2.0], dt=0.5)
+    >>> float(wind(0.25)), float(wind(0.75)), float(wind(9.0))
+    (1.0, 2.0, 2.0)
+    """
+
+    samples: np.ndarray
+    dt: float
+    t0: float = 0.0
+
+    def __post_init__(self) -> None:
+        """Check and freeze the samples; check ``dt`` and ``t0``."""
+        try:
+            w = np.array(self.samples, dtype=float)
+        except (TypeError, ValueError) as exc:
+            raise ValueError("samples must be an array of finite numbers (m/s)") from exc
+        if w.ndim not in (1, 2) or w.shape[0] < 1 or (w.ndim == 2 and w.shape[1] != 2):
+            raise ValueError(f"samples must have shape (m,) or (m, 2), got {w.shape}")
+        if not np.all(np.isfinite(w)):
+            raise ValueError("samples must be finite (m/s)")
+        w.setflags(write=False)
+        object.__setattr__(self, "samples", w)
+        object.__setattr__(self, "dt", check_positive(self.dt, "dt"))
+        object.__setattr__(self, "t0", check_finite(self.t0, "t0"))
+
+    @property
+    def times(self) -> np.ndarray:
+        """Sample times :math:`t_k` (s), shape (m,)."""
+        return self.t0 + self.dt * np.arange(self.samples.shape[0])
+
+    def __call__(self, t: float) -> np.ndarray:
+        """Return the air velocity at ``t`` (s): shape () or (2,) like one sample (m/s)."""
+        w = self.samples
+        u = (t - self.t0) / self.dt
+        if not u > 0.0:
+            return w[0].copy() if w.ndim == 2 else np.asarray(w[0])
+        k = int(u)
+        if k >= w.shape[0] - 1:
+            return w[-1].copy() if w.ndim == 2 else np.asarray(w[-1])
+        return np.asarray(w[k] + (u - k) * (w[k + 1] - w[k]))
+
+
+def _check_drag(drag_per_mass: float) -> float:
+    """Return the drag factor per payload mass (1/m) if finite and >= 0."""
+    kappa = check_finite(drag_per_mass, "drag_per_mass")
+    if kappa < 0.0:
+        raise ValueError(f"drag_per_mass must be >= 0 (1/m), got {drag_per_mass!r}")
+    return kappa
+
+
+def _wind_profile(
+    wind: WindProfile | npt.ArrayLike | None, shape: tuple[int, ...]
+) -> Callable[[float], np.ndarray]:
+    """Normalize ``wind`` to a checked callable ``t -> w`` returning an array of ``shape``.
+
+    ``None`` is still air; a callable is checked on every call; anything else
+    is a constant velocity (m/s) of that shape.
+    """
+    what = "a number (m/s)" if shape == () else "a pair (w_x, w_y) (m/s)"
+    if wind is None:
+        zero = np.zeros(shape)
+        return lambda t: zero
+    if callable(wind):
+        func = wind
+
+        def checked(t: float) -> np.ndarray:
+            try:
+                w = np.asarray(func(t), dtype=float)
+            except (TypeError, ValueError) as exc:
+                raise ValueError(f"wind callable must return {what}") from exc
+            if w.shape != shape:
+                raise ValueError(f"wind callable must return {what}, got shape {w.shape}")
+            if not np.all(np.isfinite(w)):
+                raise ValueError(f"wind is not finite at t = {t!r} s")
+            return w
+
+        return checked
+    try:
+        w0 = np.array(wind, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"wind must be None, a callable or {what}, got {wind!r}") from exc
+    if w0.shape != shape or not np.all(np.isfinite(w0)):
+        raise ValueError(f"wind must be None, a callable or {what}, got {wind!r}")
+    return lambda t: w0
+
+
+def _with_wind_knots(
+    integration: IntegrationArgs, wind: object, t0: float, t1: float
+) -> IntegrationArgs:
+    """Add the sample times of a :class:`SampledWind` inside ``(t0, t1)`` to the breakpoints."""
+    if not isinstance(wind, SampledWind):
+        return integration
+    knots = wind.times
+    knots = knots[(knots > t0) & (knots < t1)]
+    out = integration.copy()
+    out["breakpoints"] = [*integration.get("breakpoints", ()), *knots.tolist()]
+    return out
+
+
+def _drag(kappa: float, ux: float, uy: float, uz: float = 0.0) -> tuple[float, float, float]:
+    r"""Return the drag per unit mass :math:`\kappa\,|u|\,u` (m/s^2) for the air-relative ``u``."""
+    s = kappa * math.hypot(ux, uy, uz)
+    return s * ux, s * uy, s * uz
+
+
+# --------------------------------------------------------------------------- #
 # Single pendulum with hoisting
 # --------------------------------------------------------------------------- #
 @dataclass(frozen=True, eq=False)
@@ -363,6 +514,9 @@ def simulate_pendulum(
     suspension_acceleration: ScalarProfile | float | None = None,
     damping_ratio: float = 0.0,
     g: float = G_DEFAULT,
+    wind: WindProfile | float | None = None,
+    drag_per_mass: float = 0.0,
+    suspension_velocity0: float = 0.0,
     **integration: Unpack[IntegrationArgs],
 ) -> PendulumSolution:
     r"""Integrate the exact planar pendulum with a moving trolley and a hoist.
@@ -404,6 +558,47 @@ def simulate_pendulum(
     The last term is the radial part of the damping force, which the cable
     takes up; it vanishes at constant length.
 
+    *Wind.* With ``drag_per_mass`` :math:`\kappa = k_d/m > 0` (1/m), where
+    :math:`k_d = \tfrac12\rho C_d A` (kg/m), the air pulls the payload with
+    the quadratic drag per unit mass
+
+    .. math::
+
+        \mathbf f = \kappa\,|\mathbf u|\,\mathbf u, \qquad
+        \mathbf u = (w(t), 0) - \mathbf v_p, \qquad
+        \mathbf v_p = (\dot s + \dot l\sin\theta + l\dot\theta\cos\theta,\;
+                       -\dot l\cos\theta + l\dot\theta\sin\theta),
+
+    with :math:`w(t)` the air velocity along the rail and :math:`\mathbf v_p`
+    the payload's *absolute* velocity (both components), so
+    :math:`|\mathbf u| = \sqrt{(w - v_{p,x})^2 + v_{p,y}^2}`. The trolley
+    velocity :math:`\dot s = \dot s(t_0) + \int_{t_0}^t a_s\,dt` is
+    integrated along with the swing, from ``suspension_velocity0``. Adding
+    :math:`\mathbf f` to the forces, the two projections become
+
+    .. math::
+
+        l\ddot\theta + 2\dot l\dot\theta + c\,l\dot\theta
+            + g\sin\theta + a_s\cos\theta = \mathbf f\cdot e_\theta
+            = f_x\cos\theta + f_y\sin\theta, \qquad
+        \frac{T}{m} = \dots + \mathbf f\cdot e_r
+            = \dots + f_x\sin\theta - f_y\cos\theta .
+
+    A constant wind :math:`w` holds the payload at rest relative to the
+    still trolley at :math:`\tan\theta_s = \kappa w|w|/g`. Linearized about
+    a swing with :math:`l|\dot\theta| \ll |w|` (constant :math:`l`, still
+    trolley), :math:`f_x \approx \kappa(w|w| - 2|w|\,l\dot\theta)`: the
+    drag adds the damping :math:`2\kappa|w|` (1/s) to :math:`2\zeta\omega`,
+
+    .. math::
+
+        \ddot\theta + (2\zeta\omega + 2\kappa|w|)\,\dot\theta + \omega^2\theta
+            = \kappa w|w|/l .
+
+    Without drag (``drag_per_mass = 0``, the default) ``wind`` and
+    ``suspension_velocity0`` have no effect and the equations above are
+    integrated exactly as without those arguments.
+
     Parameters
     ----------
     t_span : (float, float)
@@ -422,6 +617,16 @@ def simulate_pendulum(
         Linear damping ratio :math:`\zeta \in [0, 1)` of the swing (default 0).
     g : float, optional
         Gravitational acceleration (m/s^2, default 9.81).
+    wind : callable or float or None, optional
+        Air velocity along the rail :math:`w(t)` (m/s): a callable ``t -> w``
+        (for instance a :class:`SampledWind` of the env's wind series), a
+        constant, or ``None`` (default: still air).
+    drag_per_mass : float, optional
+        :math:`\kappa = k_d/m = \rho C_d A / (2m)` (1/m, >= 0, default 0):
+        the drag force over payload mass per squared air-relative speed.
+    suspension_velocity0 : float, optional
+        Trolley velocity :math:`\dot s(t_0)` (m/s, default 0); with drag the
+        trolley velocity is integrated from it.
     breakpoints : sequence of float, optional
         Times (s) where an input is discontinuous; the integration restarts
         there. Times outside the open span are ignored.
@@ -441,8 +646,10 @@ def simulate_pendulum(
     ValueError
         If an argument is invalid (non-positive ``cable_length`` or ``g``,
         ``damping_ratio`` outside [0, 1), non-finite ``theta0`` /
-        ``theta_dot0``, bad ``t_span`` / ``t_eval`` / ``breakpoints``), or if
-        a length profile becomes non-positive.
+        ``theta_dot0`` / ``suspension_velocity0``, negative ``drag_per_mass``,
+        a ``wind`` that is not a number or does not return one, bad
+        ``t_span`` / ``t_eval`` / ``breakpoints``), or if a length profile
+        becomes non-positive.
 
     Examples
     --------
@@ -457,6 +664,21 @@ def simulate_pendulum(
     accel = _acceleration_profile(suspension_acceleration)
     zeta = check_zeta(damping_ratio, "damping_ratio")
     g = check_positive(g, "g")
+    kappa = _check_drag(drag_per_mass)
+    air = _wind_profile(wind, ())
+    vs0 = check_finite(suspension_velocity0, "suspension_velocity0")
+    if kappa > 0.0:
+        return _windy_pendulum(
+            (t0, t1),
+            (th0, thd0, vs0),
+            length,
+            accel,
+            air,
+            zeta,
+            g,
+            kappa,
+            _integration(t0, t1, **_with_wind_knots(integration, wind, t0, t1)),
+        )
     run = _integration(t0, t1, **integration)
     run.check_on_edges(length)
 
@@ -481,6 +703,68 @@ def simulate_pendulum(
         th, thd = traj.y[0, i], traj.y[1, i]
         lengths[i] = ell
         tension[i] = g * math.cos(th) + ell * thd * thd - l_ddot - a_s * math.sin(th) - c * l_dot
+    return PendulumSolution(
+        t=_frozen(traj.t),
+        theta=_frozen(traj.y[0]),
+        theta_dot=_frozen(traj.y[1]),
+        cable_length=_frozen(lengths),
+        cable_tension_per_mass=_frozen(tension),
+    )
+
+
+def _pendulum_drag(
+    kappa: float, w: float, vs: float, th: float, thd: float, ell: float, l_dot: float
+) -> tuple[float, float]:
+    """Return the drag per mass on the single pendulum's payload (m/s^2), x and y."""
+    ct, st = math.cos(th), math.sin(th)
+    vx = vs + l_dot * st + ell * thd * ct
+    vy = -l_dot * ct + ell * thd * st
+    fx, fy, _ = _drag(kappa, w - vx, -vy)
+    return fx, fy
+
+
+def _windy_pendulum(
+    span: tuple[float, float],
+    state0: tuple[float, float, float],
+    length: MotionProfile,
+    accel: ScalarProfile,
+    air: Callable[[float], np.ndarray],
+    zeta: float,
+    g: float,
+    kappa: float,
+    run: _Integration,
+) -> PendulumSolution:
+    """:func:`simulate_pendulum` with drag: the state ``(theta, theta_dot, s_dot)``."""
+    run.check_on_edges(length)
+
+    def rhs(t: float, y: np.ndarray, lo: float, hi: float) -> np.ndarray:
+        tc = _clamp(t, lo, hi)
+        ell, l_dot, _ = length(tc)
+        a_s = float(accel(tc))
+        c = 2.0 * zeta * math.sqrt(g / ell)
+        th, thd, vs = float(y[0]), float(y[1]), float(y[2])
+        fx, fy = _pendulum_drag(kappa, float(air(tc)), vs, th, thd, ell, l_dot)
+        ct, st = math.cos(th), math.sin(th)
+        drive = g * st + a_s * ct + (2.0 * l_dot + c * ell) * thd
+        thdd = (fx * ct + fy * st - drive) / ell
+        return np.array([thd, thdd, a_s])
+
+    traj = run.solve(rhs, np.array(state0))
+
+    n = traj.t.size
+    lengths = np.empty(n)
+    tension = np.empty(n)
+    for i, tc in enumerate(traj.input_times()):
+        ell, l_dot, l_ddot = length(tc)
+        a_s = float(accel(tc))
+        c = 2.0 * zeta * math.sqrt(g / ell)
+        th, thd, vs = (float(v) for v in traj.y[:, i])
+        fx, fy = _pendulum_drag(kappa, float(air(tc)), vs, th, thd, ell, l_dot)
+        radial = fx * math.sin(th) - fy * math.cos(th)
+        lengths[i] = ell
+        tension[i] = (
+            g * math.cos(th) + ell * thd * thd - l_ddot - a_s * math.sin(th) - c * l_dot + radial
+        )
     return PendulumSolution(
         t=_frozen(traj.t),
         theta=_frozen(traj.y[0]),
@@ -706,6 +990,9 @@ def simulate_double_pendulum(
     suspension_acceleration: ScalarProfile | float | None = None,
     damping_ratio: float = 0.0,
     g: float = G_DEFAULT,
+    wind: WindProfile | float | None = None,
+    drag_per_mass: float = 0.0,
+    suspension_velocity0: float = 0.0,
     **integration: Unpack[IntegrationArgs],
 ) -> DoublePendulumSolution:
     r"""Integrate the exact hook/payload double pendulum under a moving trolley.
@@ -738,6 +1025,35 @@ def simulate_double_pendulum(
     :func:`double_pendulum_linear_matrices`. :math:`\det M = m_2 l_1^2 l_2^2
     (m_1 + m_2\sin^2\delta) > 0`, so the 2x2 system is solved explicitly.
 
+    *Wind.* With ``drag_per_mass`` :math:`\kappa = k_d/m_2 > 0` (1/m), the
+    air pulls the payload (not the hook) with
+    :math:`\mathbf F = m_2\kappa\,|\mathbf u|\,\mathbf u`,
+    :math:`\mathbf u = (w(t), 0) - \dot{\mathbf r}_2`, with the payload's
+    absolute velocity
+
+    .. math::
+
+        \dot{\mathbf r}_2 = (\dot s + l_1\dot\theta_1\cos\theta_1
+                              + l_2\dot\theta_2\cos\theta_2,\;
+                              l_1\dot\theta_1\sin\theta_1
+                              + l_2\dot\theta_2\sin\theta_2),
+
+    and :math:`\dot s = \dot s(t_0) + \int a_s\,dt` integrated along from
+    ``suspension_velocity0``. Its generalized forces
+    :math:`Q_i = \mathbf F\cdot\partial\mathbf r_2/\partial\theta_i`
+    join the right-hand side:
+
+    .. math::
+
+        M(q)\ddot q + h + G + B\,a_s = -C\dot q + Q, \qquad
+        Q = \begin{pmatrix} l_1 (F_x\cos\theta_1 + F_y\sin\theta_1) \\
+                             l_2 (F_x\cos\theta_2 + F_y\sin\theta_2) \end{pmatrix}.
+
+    A constant wind :math:`w` holds the pendulum at rest at
+    :math:`\tan\theta_1 = F/((m_1+m_2)g)`, :math:`\tan\theta_2 = F/(m_2 g)`,
+    :math:`F = m_2\kappa w|w|`. Without drag (the default) ``wind`` and
+    ``suspension_velocity0`` have no effect.
+
     Parameters
     ----------
     t_span : (float, float)
@@ -760,6 +1076,13 @@ def simulate_double_pendulum(
         Damping ratio :math:`\zeta \in [0, 1)` of both linear modes (default 0).
     g : float, optional
         Gravitational acceleration (m/s^2, default 9.81).
+    wind : callable or float or None, optional
+        Air velocity along the rail :math:`w(t)` (m/s): a callable ``t -> w``
+        (e.g. a :class:`SampledWind`), a constant, or ``None`` (still air).
+    drag_per_mass : float, optional
+        :math:`\kappa = k_d/m_2` (1/m, >= 0, default 0), per *payload* mass.
+    suspension_velocity0 : float, optional
+        Trolley velocity :math:`\dot s(t_0)` (m/s, default 0).
     breakpoints : sequence of float, optional
         Times (s) where the input is discontinuous.
     t_eval : array_like, optional
@@ -793,6 +1116,19 @@ def simulate_double_pendulum(
     m1, m2 = float(hook_mass), float(payload_mass)
     g = float(g)
     accel = _acceleration_profile(suspension_acceleration)
+    kappa = _check_drag(drag_per_mass)
+    air = _wind_profile(wind, ())
+    vs0 = check_finite(suspension_velocity0, "suspension_velocity0")
+    if kappa > 0.0:
+        return _windy_double_pendulum(
+            np.array([*s0, vs0]),
+            (l1, l2, m1, m2, g),
+            lin.damping,
+            accel,
+            air,
+            kappa,
+            _integration(t0, t1, **_with_wind_knots(integration, wind, t0, t1)),
+        )
     run = _integration(t0, t1, **integration)
 
     mt = m1 + m2
@@ -825,6 +1161,65 @@ def simulate_double_pendulum(
         return np.array([w1, w2, acc1, acc2])
 
     traj = run.solve(rhs, s0)
+    return DoublePendulumSolution(
+        t=_frozen(traj.t),
+        theta1=_frozen(traj.y[0]),
+        theta2=_frozen(traj.y[1]),
+        theta1_dot=_frozen(traj.y[2]),
+        theta2_dot=_frozen(traj.y[3]),
+        cable_length=l1,
+        rigging_length=l2,
+    )
+
+
+def _windy_double_pendulum(
+    y0: np.ndarray,
+    params: tuple[float, float, float, float, float],
+    damping: np.ndarray,
+    accel: ScalarProfile,
+    air: Callable[[float], np.ndarray],
+    kappa: float,
+    run: _Integration,
+) -> DoublePendulumSolution:
+    """:func:`simulate_double_pendulum` with drag: state ``(theta1, theta2, w1, w2, s_dot)``."""
+    l1, l2, m1, m2, g = params
+    mt = m1 + m2
+    c11, c12 = float(damping[0, 0]), float(damping[0, 1])
+    c21, c22 = float(damping[1, 0]), float(damping[1, 1])
+
+    def rhs(t: float, y: np.ndarray, lo: float, hi: float) -> np.ndarray:
+        tc = _clamp(t, lo, hi)
+        a_s = float(accel(tc))
+        th1, th2, w1, w2, vs = (float(v) for v in y)
+        c1, s1, c2, s2 = math.cos(th1), math.sin(th1), math.cos(th2), math.sin(th2)
+        vx = vs + l1 * w1 * c1 + l2 * w2 * c2
+        vy = l1 * w1 * s1 + l2 * w2 * s2
+        fx, fy, _ = _drag(kappa, float(air(tc)) - vx, -vy)
+        d = th1 - th2
+        cd, sd = math.cos(d), math.sin(d)
+        m11 = mt * l1 * l1
+        m12 = m2 * l1 * l2 * cd
+        m22 = m2 * l2 * l2
+        f1 = (
+            -m2 * l1 * l2 * sd * w2 * w2
+            - mt * g * l1 * s1
+            - mt * l1 * c1 * a_s
+            - (c11 * w1 + c12 * w2)
+            + m2 * l1 * (fx * c1 + fy * s1)
+        )
+        f2 = (
+            m2 * l1 * l2 * sd * w1 * w1
+            - m2 * g * l2 * s2
+            - m2 * l2 * c2 * a_s
+            - (c21 * w1 + c22 * w2)
+            + m2 * l2 * (fx * c2 + fy * s2)
+        )
+        det = m11 * m22 - m12 * m12
+        acc1 = (m22 * f1 - m12 * f2) / det
+        acc2 = (m11 * f2 - m12 * f1) / det
+        return np.array([w1, w2, acc1, acc2, a_s])
+
+    traj = run.solve(rhs, y0)
     return DoublePendulumSolution(
         t=_frozen(traj.t),
         theta1=_frozen(traj.y[0]),
@@ -1099,19 +1494,19 @@ def tower_suspension(
     return suspension
 
 
-def _suspension_acceleration(
+def _suspension_motion(
     suspension: SuspensionProfile | None,
-) -> Callable[[float], tuple[float, float]]:
-    """Normalize ``suspension`` to a checked callable ``t -> (S_ddot_x, S_ddot_y)``."""
+) -> Callable[[float], tuple[float, float, float, float]]:
+    """Normalize ``suspension`` to a checked ``t -> (S_dot_x, S_dot_y, S_ddot_x, S_ddot_y)``."""
     if suspension is None:
-        return lambda t: (0.0, 0.0)
+        return lambda t: (0.0, 0.0, 0.0, 0.0)
     if not callable(suspension):
         raise ValueError(
             f"suspension must be None or a callable t -> (S, S_dot, S_ddot), got {suspension!r}"
         )
     func = suspension
 
-    def checked(t: float) -> tuple[float, float]:
+    def checked(t: float) -> tuple[float, float, float, float]:
         try:
             parts = [np.asarray(v, dtype=float) for v in func(t)]
         except (TypeError, ValueError) as exc:
@@ -1124,10 +1519,22 @@ def _suspension_acceleration(
             )
         if not all(np.all(np.isfinite(p)) for p in parts):
             raise ValueError(f"suspension profile is not finite at t = {t!r} s")
-        acc = parts[2]
-        return float(acc[0]), float(acc[1])
+        vel, acc = parts[1], parts[2]
+        return float(vel[0]), float(vel[1]), float(acc[0]), float(acc[1])
 
     return checked
+
+
+def _suspension_acceleration(
+    suspension: SuspensionProfile | None,
+) -> Callable[[float], tuple[float, float]]:
+    """Normalize ``suspension`` to a checked callable ``t -> (S_ddot_x, S_ddot_y)``."""
+    motion = _suspension_motion(suspension)
+
+    def acceleration(t: float) -> tuple[float, float]:
+        return motion(t)[2:]
+
+    return acceleration
 
 
 @dataclass(frozen=True, eq=False)
@@ -1210,6 +1617,8 @@ def simulate_spherical_pendulum(
     slew: MotionProfile | float | None = None,
     damping_ratio: float = 0.0,
     g: float = G_DEFAULT,
+    wind: WindProfile | Sequence[float] | None = None,
+    drag_per_mass: float = 0.0,
     **integration: Unpack[IntegrationArgs],
 ) -> SphericalPendulumSolution:
     r"""Integrate the exact 3-D pendulum under a moving suspension point, with a hoist.
@@ -1291,6 +1700,35 @@ def simulate_spherical_pendulum(
     :math:`x\dot y - y\dot x` (gravity and cable exert no torque about the
     vertical through :math:`S`).
 
+    *Wind.* With ``drag_per_mass`` :math:`\kappa = k_d/m > 0` (1/m),
+    :math:`k_d = \tfrac12\rho C_d A` (kg/m), and the horizontal air velocity
+    :math:`W(t) = (w_x, w_y, 0)`, the drag per unit mass on the payload is
+
+    .. math::
+
+        f = \kappa\,|u|\,u, \qquad u = W - \dot P = W - \dot S - \dot d
+          = (w_x - \dot S_x - \dot x,\; w_y - \dot S_y - \dot y,\; -\dot z),
+
+    with the payload's absolute velocity :math:`\dot P = \dot S + \dot d`
+    in full, its vertical part :math:`\dot z` (from the constraint above)
+    included. Newton's law gains :math:`+f`,
+    :math:`\ddot d = -A - g\,e_z - (T/m)\,n - c\,v_\perp + f`, and the
+    constraint's second derivative then gives the tension with the radial
+    pull of the drag :math:`d\cdot f`:
+
+    .. math::
+
+        \frac{T}{m} = \frac{|v_\perp|^2 - g\,z - d\cdot A + d\cdot f}{l} - \ddot l,
+        \qquad
+        \ddot x = -\ddot S_x - \frac{T}{m}\frac{x}{l}
+                  - c\left(\dot x - \dot l\,\frac{x}{l}\right) + f_x
+
+    (and the same for :math:`y`). A constant wind with the suspension still
+    holds the payload at rest deflected downwind by
+    :math:`\tan\alpha = \kappa |W|^2/g`. Only :math:`\dot S` (besides
+    :math:`\ddot S`) of ``suspension`` enters, through :math:`u`. Without
+    drag (the default) ``wind`` has no effect.
+
     Parameters
     ----------
     t_span : (float, float)
@@ -1315,6 +1753,12 @@ def simulate_spherical_pendulum(
         :math:`\zeta \in [0, 1)` of the linearized swing (default 0).
     g : float, optional
         Gravitational acceleration (m/s^2, default 9.81).
+    wind : callable or sequence of 2 floats or None, optional
+        Horizontal air velocity :math:`(w_x, w_y)` (m/s): a callable
+        ``t -> (w_x, w_y)`` (e.g. a :class:`SampledWind` of shape (m, 2)), a
+        constant pair, or ``None`` (default: still air).
+    drag_per_mass : float, optional
+        :math:`\kappa = k_d/m = \rho C_d A / (2m)` (1/m, >= 0, default 0).
     breakpoints : sequence of float, optional
         Times (s) where an input (suspension acceleration, ``l_ddot``) is
         discontinuous; the integration restarts there and inputs are read on
@@ -1337,8 +1781,9 @@ def simulate_spherical_pendulum(
         If an argument is invalid (non-positive ``cable_length`` or ``g``,
         ``damping_ratio`` outside [0, 1), non-finite ``state0`` or an offset not
         inside the cable, a non-callable ``suspension``, bad ``slew``,
-        ``t_span``, ``t_eval`` or ``breakpoints``), or if a profile returns
-        invalid values; the message names the argument.
+        negative ``drag_per_mass``, a ``wind`` that is not a pair or does not
+        return one, bad ``t_span``, ``t_eval`` or ``breakpoints``), or if a
+        profile returns invalid values; the message names the argument.
     RuntimeError
         If the payload reaches the height of the suspension point (cable
         horizontal), or the solver fails.
@@ -1355,6 +1800,10 @@ def simulate_spherical_pendulum(
     g = check_positive(g, "g")
     accel = _suspension_acceleration(suspension)
     psi_profile = None if slew is None else _motion_profile("slew", slew)
+    kappa = _check_drag(drag_per_mass)
+    air = _wind_profile(wind, (2,))
+    if kappa > 0.0:
+        integration = _with_wind_knots(integration, wind, t0, t1)
     run = _integration(t0, t1, **integration)
     run.check_on_edges(length)
     l_start = length(_clamp(t0, float(run.edges[0]), float(run.edges[1])))[0]
@@ -1381,7 +1830,33 @@ def simulate_spherical_pendulum(
         ddy = -ay - tension * y / ell - c * py
         return np.array([vx, vy, ddx, ddy])
 
-    traj = run.solve(rhs, s0)
+    motion = _suspension_motion(suspension)
+
+    def windy_rhs(t: float, s: np.ndarray, lo: float, hi: float) -> np.ndarray:
+        tc = _clamp(t, lo, hi)
+        ell, l_dot, l_ddot = length(tc)
+        svx, svy, ax, ay = motion(tc)
+        wx, wy = (float(v) for v in air(tc))
+        x, y, vx, vy = float(s[0]), float(s[1]), float(s[2]), float(s[3])
+        h2 = ell * ell - x * x - y * y
+        if h2 <= 0.0:
+            raise RuntimeError(
+                f"the payload reached the height of the suspension point at t = {t!r} s "
+                "(cable horizontal): the spherical pendulum model ends there"
+            )
+        z = -math.sqrt(h2)
+        vz = (ell * l_dot - x * vx - y * vy) / z
+        k = l_dot / ell
+        px, py, pz = vx - k * x, vy - k * y, vz - k * z  # v_perp
+        fx, fy, fz = _drag(kappa, wx - svx - vx, wy - svy - vy, -vz)
+        pull = x * fx + y * fy + z * fz  # d . f
+        tension = (px * px + py * py + pz * pz - g * z - x * ax - y * ay + pull) / ell - l_ddot
+        c = 2.0 * zeta * math.sqrt(g / ell)
+        ddx = -ax - tension * x / ell - c * px + fx
+        ddy = -ay - tension * y / ell - c * py + fy
+        return np.array([vx, vy, ddx, ddy])
+
+    traj = run.solve(windy_rhs if kappa > 0.0 else rhs, s0)
 
     inputs = np.empty((7, traj.t.size))  # l, l_dot, l_ddot, ax, ay, psi, psi_dot
     for i, tc in enumerate(traj.input_times()):
@@ -1396,7 +1871,16 @@ def simulate_spherical_pendulum(
     k = l_dot_a / ell_a
     px, py, pz = vx - k * x, vy - k * y, vz - k * z
     v_perp2 = px * px + py * py + pz * pz
-    tension = (v_perp2 - g * z - x * ax_a - y * ay_a) / ell_a - l_ddot_a
+    if kappa > 0.0:
+        pull = np.empty(traj.t.size)  # d . f
+        for i, tc in enumerate(traj.input_times()):
+            svx, svy, _, _ = motion(tc)
+            wx, wy = (float(v) for v in air(tc))
+            fx, fy, fz = _drag(kappa, wx - svx - vx[i], wy - svy - vy[i], -vz[i])
+            pull[i] = x[i] * fx + y[i] * fy + z[i] * fz
+        tension = (v_perp2 - g * z - x * ax_a - y * ay_a + pull) / ell_a - l_ddot_a
+    else:
+        tension = (v_perp2 - g * z - x * ax_a - y * ay_a) / ell_a - l_ddot_a
     # l + z = l - sqrt(l^2 - rho^2) = rho^2 / (l - z), without cancellation near hanging.
     energy = 0.5 * v_perp2 + g * (x * x + y * y) / (ell_a - z)
 

@@ -34,10 +34,13 @@ and the hoist, from differentiating :math:`|d|^2 = l^2` twice:
                   - l\ddot l - \dot l^2}{l},
     \qquad \dot d_z = \frac{l\dot l - p\cdot\dot p}{d_z}.
 
-So the horizontal dynamics are those of the exact 3-D pendulum; what the model
-neglects is the cable's mass, stretch and sag, the payload's size and
-rotation, aerodynamic forces, and any motion of the suspension point's height
-(the jib is rigid and level). The numerical error is measured against the
+So the horizontal dynamics are those of the exact 3-D pendulum. In a wind
+(:mod:`crane_envs.physics.wind`) the air's drag :math:`f` per unit mass adds
+to the payload's acceleration, horizontal part directly and, through
+:math:`d \cdot f`, to the tension (:func:`tension_acceleration`). What the
+model neglects is the cable's mass, stretch, sag and drag, the payload's
+size and rotation, and any motion of the suspension point's height (the jib
+is rigid and level). The numerical error is measured against the
 independent 3-D reference (:func:`crane_envs.physics.reference.simulate_spherical_pendulum`)
 in ``tests/crane_envs/physics/test_tower_physics.py`` and by
 ``python -m crane_envs.physics.validate``.
@@ -92,6 +95,7 @@ from crane_envs.physics.chipmunk import RawSpace, space_step
 from crane_envs.physics.crane import CraneBatch, CraneConfig, OneCrane
 from crane_envs.physics.drives import COMMAND, PENDING_JUMP, POSITION, VELOCITY, DriveSpec, profile
 from crane_envs.physics.jit import jit
+from crane_envs.physics.wind import DRAG_RELAXATION_LIMIT
 
 __all__ = [
     "INPUTS",
@@ -234,13 +238,21 @@ def beyond_reach(rho2: float, ln: float) -> bool:
 def tension_acceleration(
     px: float, py: float, vx: float, vy: float,
     kin: tuple[float, float, float, float, float, float, float, float, float],
-    zeta: float, g: float,
+    zeta: float, g: float, air_x: float, air_y: float, drag: float, drag_limit: float,
 ) -> tuple[bool, float, float]:  # fmt: skip
-    """Payload's horizontal acceleration (m/s^2) under the exact cable tension (and damping).
+    r"""Payload's horizontal acceleration (m/s^2) under the exact cable tension (damping, drag).
 
     ``(px, py)`` and ``(vx, vy)`` are the payload's position and velocity,
     ``kin`` :func:`suspension_kinematics`' result. Returns ``(ok, ax, ay)``,
     ``ok`` False (and zeros) once the swing reaches :data:`MAX_SWING`.
+    With ``drag`` (the drag factor per unit payload mass, 1/m) nonzero, the
+    wind ``(air_x, air_y)`` (m/s, horizontal) pulls the payload with
+    :math:`f = k\,|v_{rel}|\,v_{rel}` per unit mass, :math:`v_{rel}` the
+    air's velocity relative to the payload in 3-D (its vertical velocity
+    from the cable); the tension then carries :math:`d \cdot f` too
+    (:math:`T/m = (\dots + d \cdot f)/l`) and the payload's horizontal
+    acceleration adds :math:`f`'s horizontal part. The coefficient :math:`k|v_{rel}|`
+    is at most ``drag_limit`` (1/s; :data:`~crane_envs.physics.wind.DRAG_RELAXATION_LIMIT`).
     """
     sx, sy, svx, svy, sax, say, ln, lr, la = kin
     dx, dy, wx, wy = px - sx, py - sy, vx - svx, vy - svy
@@ -249,10 +261,21 @@ def tension_acceleration(
         return False, 0.0, 0.0
     dz = -math.sqrt(ln * ln - rho2)
     dzd = (ln * lr - (dx * wx + dy * wy)) / dz
-    tm = (-g * dz - (dx * sax + dy * say) + wx * wx + wy * wy + dzd * dzd - ln * la - lr * lr) / ln
+    num = -g * dz - (dx * sax + dy * say) + wx * wx + wy * wy + dzd * dzd - ln * la - lr * lr
+    fx = fy = 0.0
+    if drag != 0.0:
+        # the payload's vertical velocity is dz's rate: the suspension point stays level
+        rx, ry, rz = air_x - vx, air_y - vy, -dzd
+        c = min(drag * math.sqrt(rx * rx + ry * ry + rz * rz), drag_limit)
+        fx, fy = c * rx, c * ry
+        num = num + (dx * fx + dy * fy + dz * (c * rz))
+    tm = num / ln
     neg_tm = -tm
     ax = neg_tm * dx / ln
     ay = neg_tm * dy / ln
+    if drag != 0.0:
+        ax = ax + fx
+        ay = ay + fy
     if zeta > 0.0:
         cd = 2.0 * zeta * math.sqrt(g / ln)
         ax = ax - cd * (wx - lr * dx / ln)
@@ -396,6 +419,9 @@ def step_towers(
     scratch: FloatArray,
     state: FloatArray,
     observed: FloatArray,
+    wind: FloatArray,
+    wind_index: NDArray[np.int64],
+    drag: FloatArray,
 ) -> None:
     """Advance ``n`` tower cranes ``n_substeps`` substeps of ``dt`` s with their commands held.
 
@@ -407,7 +433,11 @@ def step_towers(
     (set here; they are no longer integrated); ``fsal`` (``(n, 17)``) the
     state a step hands to the next; ``scratch`` (``(10, n, n_substeps)``)
     and ``state`` (``(n, 16)``) work arrays; ``observed`` (``(16, n)``)
-    receives the figures of the module's rows ``RADIAL``, ...
+    receives the figures of the module's rows ``RADIAL``, ...; ``wind``
+    (``(n, m, 2)``) holds each crane's wind samples (m/s, one per control
+    step, ``wind_index`` the step's, advanced here), interpolated linearly
+    within the step, and ``drag`` each crane's drag factor per unit payload
+    mass (1/m; zero: no drag, see :func:`tension_acceleration`).
 
     Velocity Verlet per substep and crane (see the module notes); while the
     drive accelerations hold and nothing jumps, the end of one substep is
@@ -416,6 +446,8 @@ def step_towers(
     tension.
     """
     zeta, g, mass = params
+    last_sample = wind.shape[1] - 1
+    drag_limit = DRAG_RELAXATION_LIMIT / dt
     # per crane: 0 live, 1 frozen at the start (out of reach), 2 frozen in this step
     for i in range(n):
         if out_of_reach[i]:
@@ -449,6 +481,14 @@ def step_towers(
             j0, j1, j2 = scratch[0, i, sub], scratch[2, i, sub], scratch[4, i, sub]
             j3, j4 = scratch[6, i, sub], scratch[8, i, sub]
             jumped = j0 != 0.0 or j1 != 0.0 or j2 != 0.0 or j3 != 0.0 or j4 != 0.0
+            k_d = drag[i]
+            wsx = wsy = wex = wey = 0.0
+            if k_d != 0.0:  # the wind at the substep's start and end
+                k = wind_index[i]
+                a0, a1 = wind[i, min(k, last_sample)], wind[i, min(k + 1, last_sample)]
+                f0, f1 = sub / n_substeps, (sub + 1) / n_substeps
+                wsx, wsy = a0[0] + (a1[0] - a0[0]) * f0, a0[1] + (a1[1] - a0[1]) * f0
+                wex, wey = a0[0] + (a1[0] - a0[0]) * f1, a0[1] + (a1[1] - a0[1]) * f1
             if jumped:
                 svx0 = bvx + rd * c - r * pw * s
                 svy0 = bvy + rd * s + r * pw * c
@@ -467,7 +507,9 @@ def step_towers(
                 kin = suspension_kinematics(
                     bx, by, bvx, bvy, pw, r, rd, ln, lr, a_bx, a_by, a_ps, a_r, a_l, c, s
                 )
-                ok, a0x, a0y = tension_acceleration(px, py, vx, vy, kin, zeta, g)
+                ok, a0x, a0y = tension_acceleration(
+                    px, py, vx, vy, kin, zeta, g, wsx, wsy, k_d, drag_limit
+                )
             elif (
                 a_bx != fsal[i, _ACC] or a_by != fsal[i, _ACC + 1] or a_ps != fsal[i, _ACC + 2]
                 or a_r != fsal[i, _ACC + 3] or a_l != fsal[i, _ACC + 4]
@@ -505,7 +547,17 @@ def step_towers(
             # the end acceleration at the predicted velocity (no corrector pass:
             # python -m crane_envs.physics.validate measures the result)
             ok, a1x, a1y = tension_acceleration(
-                px, py, hx + 0.5 * a0x * dt, hy + 0.5 * a0y * dt, end, zeta, g
+                px,
+                py,
+                hx + 0.5 * a0x * dt,
+                hy + 0.5 * a0y * dt,
+                end,
+                zeta,
+                g,
+                wex,
+                wey,
+                k_d,
+                drag_limit,
             )
             state[i, 0], state[i, 1], state[i, 2], state[i, 3] = bx, bvx, by, bvy
             state[i, 4], state[i, 5], state[i, 6], state[i, 7] = ps, pw, r, rd
@@ -533,6 +585,7 @@ def step_towers(
                 v[i, 0], v[i, 1] = state[i, 12], state[i, 13]
                 f[i, 0], f[i, 1] = 0.0, 0.0
     for i in range(n):
+        wind_index[i] = wind_index[i] + 1
         if state[i, 15] != 0.0:
             _observe_from_drives(rows, n, i, p, v, observed)
         else:
@@ -574,6 +627,7 @@ class TowerCraneBatch(CraneBatch[TowerCraneConfig]):
 
     input_names = INPUTS
     SCRATCH_ROWS = 10
+    WIND_AXES = 2
 
     def __init__(self, config: TowerCraneConfig, n: int) -> None:
         super().__init__(config, n)
@@ -645,6 +699,7 @@ class TowerCraneBatch(CraneBatch[TowerCraneConfig]):
         sp.velocity[i] = osp.velocity[j]
         sp.force[i] = 0.0
         self.drive_batch.copy_crane(i, other.drive_batch, j)
+        self._load_wind(i, other, j)
         self.out_of_reach[i] = other.out_of_reach[j]
         self._fsal[i] = other._fsal[j]
         self.observed[:, i] = other.observed[:, j]
@@ -679,6 +734,9 @@ class TowerCraneBatch(CraneBatch[TowerCraneConfig]):
             scratch,
             self._state,
             self.observed,
+            self.wind_samples,
+            self.wind_index,
+            self.drag_per_mass,
         )
 
     # ------------------------------------------------------------ modal model

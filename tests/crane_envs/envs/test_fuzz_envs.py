@@ -247,6 +247,73 @@ DRIVES = st.fixed_dictionaries(
 )
 """The arguments every drive of an env takes (``DrivenEnvArgs``)."""
 
+WIND = st.one_of(
+    st.just({}),
+    st.fixed_dictionaries(
+        {
+            "wind_speed": unit(0.0, 60.0),
+            "wind_direction": unit(-10.0, 10.0),
+            "turbulence": st.sampled_from(["none", "kaimal", "dryden"]),
+            "turbulence_intensity": unit(0.0, 1.0),
+            "turbulence_length_scale": unit(0.5, 1000.0),
+            "payload_area": unit(0.0, 100.0),
+            "drag_coefficient": unit(0.0, 5.0),
+            "air_density": unit(0.1, 2.0),
+        }
+    ),
+)
+"""The wind arguments of the cranes (``OutdoorEnvArgs``), up to a 60 m/s gale on a 100 m^2 load."""
+
+WIND_RANGES: dict[str, tuple[float, float, bool]] = {
+    "wind_speed": (0.0, 60.0, False),
+    "wind_direction": (-1e3, 1e3, False),
+    "turbulence_intensity": (0.0, 1.0, False),
+    "turbulence_length_scale": (0.0, 1e3, True),
+    "payload_area": (0.0, 100.0, False),
+    "drag_coefficient": (0.0, 5.0, False),
+    "air_density": (0.0, 2.0, True),
+}
+"""Each numeric wind argument's range ``(low, high, low_open)``."""
+
+
+@st.composite
+def invalid_wind(draw: st.DrawFn) -> tuple[str, str, Any]:
+    env_id = draw(st.sampled_from(["crane_envs/PlanarCrane-v0", "crane_envs/TowerCrane-v0"]))
+    name = draw(st.sampled_from(sorted(WIND_RANGES)))
+    lo, hi, low_open = WIND_RANGES[name]
+    below = st.floats(max_value=lo, exclude_max=not low_open, allow_nan=False)
+    above = st.floats(min_value=hi, exclude_min=True, allow_nan=False)
+    return env_id, name, draw(NON_FINITE | below | above)
+
+
+@fuzz_settings(4)
+@given(case=invalid_wind())
+def test_a_wind_argument_out_of_range_is_an_error_naming_it(case):
+    env_id, name, value = case
+    with pytest.raises(ValueError, match=name):
+        env_class(env_id)(**{name: value})
+
+
+@pytest.mark.parametrize("env_id", ["crane_envs/PlanarCrane-v0", "crane_envs/TowerCrane-v0"])
+@pytest.mark.parametrize("value", ["Kaimal", "von_karman", 1.0, None])
+def test_an_unknown_turbulence_is_an_error_naming_it(env_id, value):
+    with pytest.raises(ValueError, match="turbulence"):
+        env_class(env_id)(turbulence=value)
+
+
+@pytest.mark.parametrize("env_id", ["crane_envs/PlanarCrane-v0", "crane_envs/TowerCrane-v0"])
+def test_a_nan_wind_never_reaches_the_physics(env_id):
+    env = env_class(env_id)(wind_speed=5.0)
+    env.reset(seed=0)
+    batch = env.model.batch
+    before = (batch.wind_samples.copy(), batch.wind_index.copy(), batch.drag_per_mass.copy())
+    bad = np.full((10, batch.WIND_AXES), 3.0)
+    bad[4, 0] = NAN
+    with pytest.raises(ValueError, match="finite"):
+        batch.set_wind(0, bad)
+    after = (batch.wind_samples, batch.wind_index, batch.drag_per_mass)
+    assert all(np.array_equal(x, y) for x, y in zip(before, after, strict=True))
+
 
 def episode(
     max_duration: float, physics_dts: tuple[float, ...], max_substeps: int
@@ -278,6 +345,7 @@ def planar_config(draw: st.DrawFn) -> dict[str, Any]:
         "hoist_distance": draw(span(1.0)),
         "settle_tolerance": draw(unit(1e-4, 0.2)),
         "reward_weights": {"swing": draw(unit(0.0, 10.0)), "effort": draw(unit(0.0, 10.0))},
+        **draw(WIND),
         **draw(episode(40.0, (0.001, 0.002, 0.004), 20)),
     }
 
@@ -302,6 +370,7 @@ def tower_config(draw: st.DrawFn) -> dict[str, Any]:
         "trolley_max_speed": draw(unit(0.05, 1.0)),
         "hoist_max_speed": draw(unit(0.05, 1.0)),
         **draw(DRIVES),
+        **draw(WIND),
         **draw(episode(40.0, (0.005, 0.01, 0.02), 4)),
     }
 
@@ -553,6 +622,8 @@ def same_step(a: tuple, b: tuple, ignore_clipping: bool = False) -> None:
     if ignore_clipping and "episode_metrics" in info_a:  # only one env's actions were clipped
         info_a["episode_metrics"] = {**info_a["episode_metrics"], "clipped_steps": 0}
         info_b["episode_metrics"] = {**info_b["episode_metrics"], "clipped_steps": 0}
+    wind_a, wind_b = info_a.pop("wind_velocity", None), info_b.pop("wind_velocity", None)
+    assert np.array_equal(wind_a, wind_b)
     assert info_a == info_b
 
 
@@ -899,3 +970,28 @@ def test_real_number_actions_of_the_right_shape_step_like_the_float_array(action
     twin.reset(seed=0)
     expected = np.clip(np.array([float(np.asarray(action, dtype=object)[0])]), -1.0, 1.0)
     same_step(env.step(action), twin.step(expected), ignore_clipping=True)
+
+
+@pytest.mark.parametrize("env_id", ["crane_envs/PlanarCrane-v0", "crane_envs/TowerCrane-v0"])
+def test_the_strongest_drag_allowed_stays_finite(env_id):
+    """A 60 m/s gale at full turbulence on a 100 m^2, Cd 5 load of 1 g: the capped drag holds."""
+    env = env_class(env_id)(
+        wind_speed=60.0,
+        turbulence="kaimal",
+        turbulence_intensity=1.0,
+        turbulence_length_scale=1.0,
+        payload_area=100.0,
+        drag_coefficient=5.0,
+        air_density=2.0,
+        payload_mass=0.001,
+        episode_duration=5.0,
+    )
+    obs, _ = env.reset(seed=3)
+    rng = np.random.default_rng(0)
+    done = False
+    while not done:
+        obs, reward, terminated, truncated, _info = env.step(
+            rng.uniform(-1, 1, env.action_space.shape)
+        )
+        assert np.all(np.isfinite(obs)) and math.isfinite(reward)
+        done = terminated or truncated

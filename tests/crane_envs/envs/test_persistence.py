@@ -33,6 +33,16 @@ ENVS = {
         slew_distance=(0.2, 1.0),
         drive_time_constant=0.1,
     ),
+    "planar-gusts": lambda: gym.make(
+        "crane_envs/PlanarCrane-v0", wind_speed=3.0, turbulence="kaimal", turbulence_intensity=0.2
+    ),
+    "tower-gusts": lambda: gym.make(
+        "crane_envs/TowerCrane-v0",
+        wind_speed=3.0,
+        wind_direction=1.0,
+        turbulence="dryden",
+        turbulence_intensity=0.3,
+    ),
     "domain-randomization": lambda: DomainRandomization(
         "crane_envs/PlanarCrane-v0", {"frequency_error": (-0.2, 0.2), "payload_mass": (0.5, 2.0)}
     ),
@@ -40,12 +50,17 @@ ENVS = {
 CLONES = {"pickle": lambda env: pickle.loads(pickle.dumps(env)), "deepcopy": copy.deepcopy}
 
 
+def comparable(info):
+    """Return the info with its arrays (the tower's wind velocity) as bytes, for ``==``."""
+    return {k: v.tobytes() if isinstance(v, np.ndarray) else v for k, v in info.items()}
+
+
 def run(env, actions, reset_after=True):
     """Step through ``actions``; reset once when an episode ends; return every output."""
     out = []
     for a in actions:
         obs, reward, terminated, truncated, info = env.step(a)
-        out.append((obs.tobytes(), reward, terminated, truncated, info))
+        out.append((obs.tobytes(), reward, terminated, truncated, comparable(info)))
         if terminated or truncated:
             if not reset_after:
                 break
