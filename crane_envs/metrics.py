@@ -10,15 +10,35 @@ swing amplitude
     (the largest angle reached); it is :math:`\\pi` once the energy would carry
     the payload over the top. For several modes, each mode's linear amplitude
     :math:`\\sqrt{\\eta_l^2 + (\\dot\\eta_l/\\omega_l)^2}` of its modal coordinate.
+end of the move
+    The first sample from which on, to the end of the episode, the raw
+    reference has ended, every drive is still within a tolerance (speed
+    within :data:`MOVE_SPEED_TOLERANCE` of its top speed, acceleration within
+    :data:`MOVE_ACCELERATION_TOLERANCE` of its limit, no end stop pending;
+    a force-driven model: its forces zero) and the position error is within
+    :data:`MOVE_POSITION_TOLERANCE`. A shaped command brings the drives
+    exactly to rest; a feedback controller only within the tolerances; a
+    drive still in its last deceleration (at its acceleration limit) has not
+    stopped. If the episode ends before that, the move is not completed
+    (``move_completed`` False).
 residual swing
-    The swing amplitude once the reference has ended and every actuator has
-    stopped: the peak of the free oscillation that follows (the amplitude
-    at the moment the crane comes to rest, since damping only lowers it).
+    The largest swing amplitude over the :data:`RESIDUAL_WINDOW` (5 s) that
+    starts at the end of the move (or up to the episode's end, if that comes
+    first); for a move not completed, over the episode's last
+    :data:`RESIDUAL_WINDOW`. The maximum, not a mean or a percentile: for a
+    free swing after an exact stop the amplitude is constant, or falls with
+    damping, so the maximum is the amplitude at the moment of rest, the
+    figure earlier versions of the suite reported; in wind or under feedback
+    the amplitude varies over the window, and ``residual_swing_rms`` (root
+    mean square) and ``residual_swing_p95`` (95th percentile) describe it
+    too. Identical for shapers, feedback controllers and agents.
 peak swing
     The largest swing amplitude during the episode.
 move time
-    The time at which the crane last came to rest (raw reference ended and
-    every drive's velocity zero), s, to the control step.
+    The time of the end of the move (s, to the control step): the sample
+    before it (the drives stopped between the two, for an exact stop: the
+    last moment a drive moved); 0 if at rest throughout; the episode's end
+    if the move was not completed.
 settling time
     The time after which the swing amplitude stays at or below
     ``settle_tolerance``, s.
@@ -41,10 +61,25 @@ from numpy.typing import ArrayLike, NDArray
 
 from crane_envs.physics.jit import jit
 
+MOVE_SPEED_TOLERANCE = 1e-4
+"""A drive counts as still within this fraction of its top speed (of ``max_speed``)."""
+MOVE_ACCELERATION_TOLERANCE = 1e-3
+"""... and this fraction of its acceleration limit (any acceleration for an ideal drive)."""
+MOVE_POSITION_TOLERANCE = 0.01
+"""A move ends within this distance of its target (m): 1 % of a 1 m move."""
+RESIDUAL_WINDOW = 5.0
+"""Length of the window after the end of a move over which residual swing is measured (s)."""
+
 __all__ = [
+    "MOVE_ACCELERATION_TOLERANCE",
+    "MOVE_POSITION_TOLERANCE",
+    "MOVE_SPEED_TOLERANCE",
+    "RESIDUAL_WINDOW",
     "EpisodeRecorder",
     "episode_metrics",
     "modal_amplitude",
+    "move_end",
+    "residual_statistics",
     "residual_swing",
     "swing_amplitude",
     "swing_amplitude_scalar",
@@ -121,10 +156,31 @@ def modal_amplitude(eta: ArrayLike, eta_dot: ArrayLike, omega: ArrayLike) -> NDA
     return np.sqrt(e * e + (ed / np.asarray(omega, dtype=float)) ** 2)
 
 
+def move_end(at_rest: ArrayLike) -> int | None:
+    """Index of the first sample from which on the crane stays at rest; None if not at the end.
+
+    ``at_rest`` (bool, one per sample) marks the samples at which the raw
+    reference has ended and the drives and the position are within their
+    tolerances (the module's *end of the move*).
+    """
+    rest = np.asarray(at_rest, dtype=bool)
+    if rest.size == 0 or not rest[-1]:
+        return None
+    moving = np.flatnonzero(~rest)
+    return 0 if moving.size == 0 else int(moving[-1]) + 1
+
+
+def _window(t: NDArray[np.float64], end: int | None, window: float) -> tuple[int, int]:
+    """Sample range ``[start, stop)`` of the residual window (see :func:`residual_swing`)."""
+    if end is None:
+        return int(np.searchsorted(t, t[-1] - window - 1e-9, side="left")), t.size
+    return end, int(np.searchsorted(t, t[end] + window + 1e-9, side="right"))
+
+
 def residual_swing(
-    times: ArrayLike, amplitudes: ArrayLike, at_rest: ArrayLike
+    times: ArrayLike, amplitudes: ArrayLike, at_rest: ArrayLike, window: float = RESIDUAL_WINDOW
 ) -> tuple[float, float, bool]:
-    """Residual swing from sampled amplitudes and a flag of when the crane is at rest.
+    """Residual swing, move time and completion from sampled amplitudes (module definitions).
 
     Parameters
     ----------
@@ -133,21 +189,21 @@ def residual_swing(
     amplitudes : array_like, shape (n,)
         Swing amplitude at each sample (rad, or m for the two-mass model).
     at_rest : array_like of bool, shape (n,)
-        True where the raw reference has ended and every drive is still
-        (velocity zero) at the sample.
+        True where the raw reference has ended and the drives and the position
+        are within their tolerances at the sample.
+    window : float
+        Length of the residual window (s), > 0.
 
     Returns
     -------
     residual : float
-        Largest amplitude over the samples from the last time the crane came
-        to rest to the end; the final amplitude if it is not at rest at the end.
+        Largest amplitude over the window from the end of the move (over the
+        last ``window`` seconds if the move did not end).
     move_time : float
-        Time (s) of the last sample before the crane came to rest for the last
-        time (the crane stopped between it and the next sample; exact for an
-        ideal drive, which stops at the start of a control step); 0 if it was
-        at rest throughout; the last sample time if it is not at rest at the end.
+        Time (s) of the sample before the end of the move (0 if at rest
+        throughout); the last sample time if the move did not end.
     completed : bool
-        Whether the crane was at rest at the end of the samples.
+        Whether the move ended (the crane is at rest at the last sample).
     """
     t = np.asarray(times, dtype=float)
     a = np.asarray(amplitudes, dtype=float)
@@ -156,13 +212,23 @@ def residual_swing(
         raise ValueError("times must hold at least one sample")
     if not (t.shape == a.shape == rest.shape):
         raise ValueError("times, amplitudes and at_rest must have the same shape")
-    if not rest[-1]:
-        return float(a[-1]), float(t[-1]), False
-    moving = np.flatnonzero(~rest)
-    if moving.size == 0:
-        return float(np.max(a)), float(t[0]), True
-    start = int(moving[-1]) + 1
-    return float(np.max(a[start:])), float(t[start - 1]), True
+    end = move_end(rest)
+    start, stop = _window(t, end, window)
+    residual = float(np.max(a[start:stop]))
+    if end is None:
+        return residual, float(t[-1]), False
+    return residual, float(t[max(end - 1, 0)]), True
+
+
+def residual_statistics(
+    times: ArrayLike, amplitudes: ArrayLike, at_rest: ArrayLike, window: float = RESIDUAL_WINDOW
+) -> tuple[float, float]:
+    """RMS and 95th percentile of the amplitude over the residual window (as the input's unit)."""
+    t = np.asarray(times, dtype=float)
+    a = np.asarray(amplitudes, dtype=float)
+    start, stop = _window(t, move_end(at_rest), window)
+    part = a[start:stop]
+    return float(np.sqrt(np.mean(part * part))), float(np.percentile(part, 95.0))
 
 
 @dataclass
@@ -254,6 +320,7 @@ def episode_metrics(
     if t.size == 0:
         raise ValueError("no samples recorded")
     residual, move_time, completed = residual_swing(t, amplitudes, at_rest)
+    rms, p95 = residual_statistics(t, amplitudes, at_rest)
     amp = np.asarray(amplitudes, dtype=float)
     above = np.flatnonzero(amp > settle_tolerance)
     settling = 0.0 if above.size == 0 else float(t[int(above[-1])])
@@ -266,6 +333,8 @@ def episode_metrics(
             per_mode[f"peak_swing_{name}"] = float(np.max(table[:, j]))
     return {
         "residual_swing": residual,
+        "residual_swing_rms": rms,
+        "residual_swing_p95": p95,
         "peak_swing": float(amp.max()),
         "move_time": move_time,
         "move_completed": completed,
