@@ -33,7 +33,9 @@ UNITS: dict[str, str] = {
     "plant_frequency": "rad/s (lowest mode of the plant)",
     "reference_duration": "s",
     "steps": "control steps",
-    "residual_swing": "rad",
+    "residual_swing": "rad (largest over the 5 s after the move)",
+    "residual_swing_rms": "rad (over the same window)",
+    "residual_swing_p95": "rad (95th percentile over the same window)",
     "peak_swing": "rad",
     "move_time": "s",
     "settling_time": "s",
@@ -146,8 +148,11 @@ def mode_columns(result: EvaluationResult) -> list[str]:
     ``residual_swing_<mode>`` (rad) for the modes of multi-mode envs (the
     tower's ``radial`` and ``tangential``), in column order.
     """
+    statistics = ("residual_swing_rms", "residual_swing_p95")  # of the swing, not of a mode
     return [
         c
         for c in result.columns
-        if c.startswith("residual_swing_") and any(v is not None for v in result.column(c))
+        if c.startswith("residual_swing_")
+        and c not in statistics
+        and any(v is not None for v in result.column(c))
     ]

@@ -97,13 +97,16 @@ def test_a_full_correction_lasts_the_window_and_the_crane_stops():
     agent = _agent(PLANAR, "zvd", {}, 1.0, scale=0.2, window=0.5)
     ref = rollout(gym.make(PLANAR), base, seed=2, record_trace=True)
     out = rollout(gym.make(PLANAR), agent, seed=2, record_trace=True)
-    assert out.metrics["move_completed"]
-    # it moves on at 0.1 m/s for 0.5 s after the base command, then stops (1 m/s^2)
-    assert ref.metrics["move_time"] < out.metrics["move_time"] <= ref.metrics["move_time"] + 0.62
-    assert out.metrics["final_position_error"] > 0.04
+    assert ref.metrics["move_completed"]
+    # it moves on at 0.1 m/s for 0.5 s after the base command, then stops (1 m/s^2):
+    # 5 cm past the target, outside the 1 cm of a completed move
+    assert out.metrics["final_position_error"] == pytest.approx(0.05, abs=2e-3)
+    assert not out.metrics["move_completed"]
+    assert out.metrics["move_time"] == pytest.approx(out.time[-1])
     different = np.flatnonzero(np.any(out.actions != ref.actions, axis=1))
     assert different.size == 25  # 0.5 s of 20 ms steps
     np.testing.assert_allclose(out.actions[different], 0.2, atol=1e-6)
+    np.testing.assert_array_equal(out.actions[-1], 0.0)  # the command stops
 
 
 def test_effort_and_weights_enter_the_reward():

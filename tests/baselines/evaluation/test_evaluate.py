@@ -109,7 +109,7 @@ def test_reduced_comparison_writes_the_files_and_the_expected_rows(reduced, caps
     assert not any(r["residual_swing_tangential"] for r in planar)
     doc = json.loads((first / "results.json").read_text())
     assert len(doc["rows"]) == len(all_rows)
-    assert doc["units"]["residual_swing"] == "rad"
+    assert doc["units"]["residual_swing"].startswith("rad ")
     assert "base alone" in doc["policies"][ev.TOWER_ID]["unshaped"]
     summary = (first / "summary.md").read_text()
     assert "## PlanarCrane-v0" in summary and "## TowerCrane-v0" in summary
