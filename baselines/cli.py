@@ -117,9 +117,12 @@ def _add_compare_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--seeds",
         type=_positive_int,
-        default=3,
+        default=5,
         metavar="N",
-        help="seeds 0..N-1 per scenario; each seed draws one move (default 3)",
+        help=(
+            "seeds 0..N-1 per scenario; each seed draws one move (default 5: 20 pairs per "
+            "frequency set, enough for an interval)"
+        ),
     )
     parser.add_argument(
         "--drive",

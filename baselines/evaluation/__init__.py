@@ -6,12 +6,14 @@ One module per concern; this package re-exports their public names
 :mod:`~baselines.evaluation.scenarios`
     :class:`Scenario` (one episode: env, nominal configuration, plant
     deviation, move, seed), the scenario-set builders and
-    :data:`SCENARIO_SETS`, :func:`nominal_plant`, :func:`make_env`.
+    :data:`SCENARIO_SETS` (plant error, wind, wide error, sensors, the
+    Latin-hypercube campaign), :func:`nominal_plant`, :func:`make_env`.
 :mod:`~baselines.evaluation.registry`
     :class:`PolicySpec`, the env table :data:`ENVS` with the planar and tower
     policy tables (derived from :data:`baselines.shapers.SHAPER_TABLE`),
     plugin policies (the ``crane_shaping.policies`` entry points),
-    :data:`DEFAULT_POLICIES`, :func:`default_suite`.
+    the feedback baselines (:data:`FEEDBACK`), :data:`DEFAULT_POLICIES`,
+    :func:`default_suite`.
 :mod:`~baselines.evaluation.rollout`
     :class:`Rollout`, :func:`rollout`, :func:`record_traces`.
 :mod:`~baselines.evaluation.runner`
@@ -20,7 +22,8 @@ One module per concern; this package re-exports their public names
 :mod:`~baselines.evaluation.table`
     :class:`EvaluationResult`, the tidy table (SI units, rad).
 :mod:`~baselines.evaluation.statistics`
-    :func:`paired_comparison`, :class:`PairedComparison` (seeded bootstrap).
+    :func:`paired_comparison`, :class:`PairedComparison` (seeded bootstrap),
+    :func:`signed_rank_tests` (Wilcoxon, Holm-corrected).
 :mod:`~baselines.evaluation.reports`
     CSV and JSON writers and reader, :func:`summary_markdown` (degrees).
 
@@ -36,6 +39,7 @@ from baselines.evaluation.registry import (
     DEFAULT_POLICIES,
     ENV_ALIASES,
     ENVS,
+    FEEDBACK,
     PLANAR_ID,
     POLICY_PLUGINS,
     TOWER_ID,
@@ -48,7 +52,13 @@ from baselines.evaluation.registry import (
     policy_specs,
     tower_policy_specs,
 )
-from baselines.evaluation.reports import read_json, summary_markdown, write_csv, write_json
+from baselines.evaluation.reports import (
+    best_policy_table,
+    read_json,
+    summary_markdown,
+    write_csv,
+    write_json,
+)
 from baselines.evaluation.rollout import PredictPolicy, Rollout, record_traces, rollout
 from baselines.evaluation.runner import BACKENDS, evaluate
 from baselines.evaluation.scenarios import (
@@ -58,6 +68,7 @@ from baselines.evaluation.scenarios import (
     Scenario,
     ScenarioSet,
     build_scenarios,
+    campaign_scenarios,
     damping_scenarios,
     disturbance_scenarios,
     env_name,
@@ -66,8 +77,18 @@ from baselines.evaluation.scenarios import (
     mass_scenarios,
     nominal_plant,
     nominal_scenarios,
+    sensor_scenarios,
+    wide_scenarios,
+    wind_scenarios,
 )
-from baselines.evaluation.statistics import PairedComparison, paired_comparison
+from baselines.evaluation.statistics import (
+    MIN_PAIRS,
+    PairedComparison,
+    SignedRankTest,
+    holm,
+    paired_comparison,
+    signed_rank_tests,
+)
 from baselines.evaluation.table import IDENTIFIER_COLUMNS, UNITS, EvaluationResult, mode_columns
 from baselines.shapers import DEFAULT_EI_VTOL
 
@@ -79,7 +100,9 @@ __all__ = [
     "DRIVES",
     "ENVS",
     "ENV_ALIASES",
+    "FEEDBACK",
     "IDENTIFIER_COLUMNS",
+    "MIN_PAIRS",
     "PLANAR_ID",
     "POLICY_PLUGINS",
     "SCENARIO_SETS",
@@ -93,7 +116,10 @@ __all__ = [
     "Rollout",
     "Scenario",
     "ScenarioSet",
+    "SignedRankTest",
+    "best_policy_table",
     "build_scenarios",
+    "campaign_scenarios",
     "damping_scenarios",
     "default_policies",
     "default_suite",
@@ -101,6 +127,7 @@ __all__ = [
     "env_name",
     "evaluate",
     "frequency_scenarios",
+    "holm",
     "make_env",
     "mass_scenarios",
     "mode_columns",
@@ -113,8 +140,12 @@ __all__ = [
     "read_json",
     "record_traces",
     "rollout",
+    "sensor_scenarios",
+    "signed_rank_tests",
     "summary_markdown",
     "tower_policy_specs",
+    "wide_scenarios",
+    "wind_scenarios",
     "write_csv",
     "write_json",
 ]

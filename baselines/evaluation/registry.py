@@ -11,7 +11,8 @@ shaper policies from :data:`baselines.shapers.SHAPER_TABLE`:
 - tower crane (the base travels perpendicular to the jib): ``unshaped`` (the
   base alone), every compared single-input shaper shaping the base, and the
   multi-input designs with their wiring on the tower (which input is the
-  primary, which compensates).
+  primary, which compensates);
+- on both, the feedback baselines of :mod:`baselines.feedback` (:data:`FEEDBACK`).
 
 :data:`DEFAULT_POLICIES` (per env) are ``unshaped`` and the shapers on offer;
 where multi-input designs are on offer, the single-input shapers are
@@ -35,6 +36,7 @@ from baselines.evaluation.scenarios import (
     env_name,
     frozen_items,
 )
+from baselines.feedback import lqr_policy, pd_policy, shaped_lqr_policy
 from baselines.policies import (
     general_solver_policy,
     make_policy,
@@ -48,6 +50,7 @@ __all__ = [
     "DEFAULT_POLICIES",
     "ENVS",
     "ENV_ALIASES",
+    "FEEDBACK",
     "PLANAR_ID",
     "POLICY_PLUGINS",
     "TOWER_ID",
@@ -135,6 +138,49 @@ def _single_input_specs(
     return specs
 
 
+FEEDBACK: Mapping[str, Mapping[str, tuple[Callable[[Any], Any], dict[str, Any], str]]] = {
+    PLANAR_ID: {
+        "lqr": (lqr_policy, {}, "LQR: the finite-horizon LQ regulator of the move, then holding"),
+        "pd": (pd_policy, {}, "PD swing damping (angle feedback) around the raw reference"),
+        "zvd_lqr": (
+            functools.partial(shaped_lqr_policy, shaper="zvd"),
+            {},
+            "a ZVD-shaped reference and its nominal swing tracked by the LQR",
+        ),
+    },
+    TOWER_ID: {
+        "lqr": (
+            lqr_policy,
+            {"actuated": ("slew",)},
+            "LQR through the slew: the base unshaped, the jib regulates the swing",
+        ),
+        "lqr_base": (
+            lqr_policy,
+            {"actuated": ("base_x", "base_y", "slew")},
+            "LQR of the base and the slew (the regulator drives both)",
+        ),
+        "pd": (
+            pd_policy,
+            {"actuated": ("slew",)},
+            "PD swing damping through the slew; the base unshaped",
+        ),
+        "zvd_lqr": (
+            functools.partial(shaped_lqr_policy, shaper="zvd"),
+            {"actuated": ("base_x", "base_y", "slew")},
+            "the base's ZVD-shaped reference tracked by the LQR of the base and the slew",
+        ),
+    },
+}
+"""The feedback baselines on each env: ``name -> (builder, env arguments, description)``."""
+
+
+def _feedback_specs(env_id: str) -> dict[str, PolicySpec]:
+    return {
+        name: PolicySpec(name, build, kwargs, env_id, text)
+        for name, (build, kwargs, text) in FEEDBACK[env_id].items()
+    }
+
+
 def planar_policy_specs(ei_vtol: float = DEFAULT_EI_VTOL) -> dict[str, PolicySpec]:
     """Policies available on the planar crane (the trolley driven), by name.
 
@@ -156,6 +202,7 @@ def planar_policy_specs(ei_vtol: float = DEFAULT_EI_VTOL) -> dict[str, PolicySpe
             "the raw reference (a rectangular velocity pulse), unshaped",
         ),
         **_single_input_specs(PLANAR_ID, ei_vtol, {}, "shaping of the trolley's motion"),
+        **_feedback_specs(PLANAR_ID),
     }
 
 
@@ -232,6 +279,7 @@ def tower_policy_specs(ei_vtol: float = DEFAULT_EI_VTOL) -> dict[str, PolicySpec
             specs[info.name] = PolicySpec(
                 info.name, wiring.build, wiring.env_kwargs, TOWER_ID, f"{info.label}: {wiring.how}"
             )
+    specs.update(_feedback_specs(TOWER_ID))
     return specs
 
 
@@ -324,7 +372,8 @@ def default_policies(env_id: str) -> tuple[str, ...]:
     ``unshaped``, then the env's shaper policies in the order of
     :data:`baselines.shapers.SHAPER_TABLE`: every one if the env offers only
     single-input shapers; else the multi-input designs and the benchmark
-    single-input shapers (:attr:`baselines.shapers.ShaperInfo.benchmark`).
+    single-input shapers (:attr:`baselines.shapers.ShaperInfo.benchmark`);
+    then the env's feedback baselines (:data:`FEEDBACK`).
 
     Raises
     ------
@@ -335,6 +384,7 @@ def default_policies(env_id: str) -> tuple[str, ...]:
     shapers = {n: SHAPER_TABLE[n] for n in table if n in SHAPER_TABLE}
     multi = any(i.inputs == "multi" for i in shapers.values())
     keep = [n for n, i in shapers.items() if i.inputs == "multi" or i.benchmark or not multi]
+    keep += [n for n in FEEDBACK.get(env_id, {}) if n in table]
     return ("unshaped", *keep) if "unshaped" in table else tuple(keep)
 
 
@@ -410,7 +460,7 @@ def default_suite(
     *,
     policies: Sequence[str] | None = None,
     scenario_sets: Sequence[str] = DEFAULT_SCENARIO_SETS,
-    seeds: int | Sequence[int] = 3,
+    seeds: int | Sequence[int] = 5,
     drives: Sequence[str] = tuple(DRIVES),
     ei_vtol: float = DEFAULT_EI_VTOL,
 ) -> tuple[list[PolicySpec], list[Scenario]]:

@@ -13,22 +13,33 @@ from __future__ import annotations
 import csv
 import json
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from baselines.evaluation.scenarios import SCENARIO_SETS, env_name
-from baselines.evaluation.statistics import paired_comparison, ratio
+from baselines.evaluation.statistics import (
+    MIN_PAIRS,
+    paired_comparison,
+    paired_values,
+    ratio,
+    signed_rank_tests,
+)
 from baselines.evaluation.table import UNITS, EvaluationResult, mode_columns
 
 __all__ = [
+    "REFERENCE_POLICIES",
+    "best_policy_table",
     "read_json",
     "summary_markdown",
     "write_csv",
     "write_json",
 ]
+
+REFERENCE_POLICIES: Mapping[str, str] = {"PlanarCrane-v0": "zvd", "TowerCrane-v0": "mi_zvd"}
+"""Per env, the classic shaper a summary compares every policy with, besides the baseline."""
 
 
 def _csv_value(v: Any) -> Any:
@@ -99,6 +110,14 @@ def _mean(result: EvaluationResult, column: str) -> float:
     return float(np.mean(v)) if v.size else math.nan
 
 
+def _completed(result: EvaluationResult) -> str:
+    """Share of the episodes whose move ended within the episode (``move_completed``), in %."""
+    if "move_completed" not in result.columns:
+        return "n/a"
+    done = [bool(v) for v in result.column("move_completed") if v is not None]
+    return f"{100.0 * sum(done) / len(done):.0f} %" if done else "n/a"
+
+
 def _table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> list[str]:
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     lines += ["| " + " | ".join(r) + " |" for r in rows]
@@ -109,6 +128,7 @@ def summary_markdown(
     result: EvaluationResult,
     *,
     baseline: str = "unshaped",
+    references: Mapping[str, str] | None = None,
     n_boot: int = 2000,
     seed: int = 0,
     notes: Sequence[str] = (),
@@ -131,6 +151,10 @@ def summary_markdown(
         The table.
     baseline : str
         Policy the others are compared with (skipped where absent).
+    references : mapping of str to str, optional
+        Per env name, a second policy to compare every other one with, the
+        classic shaper (default :data:`REFERENCE_POLICIES`: ZVD on the
+        planar crane, MI-ZVD on the tower); skipped where absent.
     n_boot, seed : int
         Bootstrap resamples and seed of :func:`paired_comparison`.
     notes : sequence of str
@@ -153,17 +177,26 @@ def summary_markdown(
         policies = env_rows.unique("policy")
         for sset in env_rows.unique("scenario_set"):
             set_rows = env_rows.select(scenario_set=sset)
-            names = ", ".join(set_rows.unique("scenario"))
+            scenarios = set_rows.unique("scenario")
             n_seeds = len(set_rows.unique("seed"))
+            n_pairs = len({(r["scenario"], r["seed"]) for r in set_rows.rows})
+            if len(scenarios) > 8:
+                what = f"{len(scenarios)} scenarios ({scenarios[0]} to {scenarios[-1]})"
+            else:
+                what = f"Scenarios: {', '.join(scenarios)}"
+            if n_pairs == len(scenarios):
+                what += ", one episode each"
+            else:
+                what += f"; {n_seeds} seed(s) each"
             lines += [
                 f"### {SCENARIO_SETS[sset].title if sset in SCENARIO_SETS else sset}",
                 "",
-                f"Scenarios: {names}; {n_seeds} seed(s) each. Means over them.",
+                f"{what}. Means over them.",
                 "",
             ]
             header = ["policy", "drive", "residual swing (deg)", f"ratio to {baseline}"]
             header += [c.replace("residual_swing_", "") + " residual (deg)" for c in modes]
-            header += ["peak swing (deg)", "move time (s)"]
+            header += ["peak swing (deg)", "move time (s)", "moves completed"]
             body = []
             for d in drives:
                 base = set_rows.select(drive=d, policy=baseline)
@@ -181,12 +214,17 @@ def summary_markdown(
                     ]
                     row += [_fmt(_deg(_mean(sub, c))) for c in modes]
                     row += [_fmt(_deg(_mean(sub, "peak_swing"))), f"{_mean(sub, 'move_time'):.2f}"]
+                    row.append(_completed(sub))
                     body.append(row)
             lines += [*_table(header, body), ""]
         if "frequency" in env_rows.unique("scenario_set"):
             lines += _robustness_table(env_rows, drives, policies)
         if baseline in policies:
             lines += _comparison_table(env_rows, drives, policies, baseline, n_boot, seed)
+        reference = (REFERENCE_POLICIES if references is None else references).get(env_name(env_id))
+        if reference is not None and reference != baseline and reference in policies:
+            lines += _comparison_table(env_rows, drives, policies, reference, n_boot, seed)
+    lines += best_policy_table(result, n_boot, seed)
     return "\n".join(lines).rstrip() + "\n"
 
 
@@ -234,18 +272,28 @@ def _comparison_table(
         "mean difference (deg)",
         "95 % CI (deg)",
         "ratio of means",
+        "Wilcoxon p (Holm)",
+        "verdict",
+        "move time difference (s)",
     ]
     body = []
     for d in drives:
         for sset in env_rows.unique("scenario_set"):
             sub = env_rows.select(drive=d, scenario_set=sset)
-            for p in policies:
-                if p == baseline or not len(sub.select(policy=p)):
+            present = [p for p in policies if len(sub.select(policy=p))]
+            tests = {t.policy_a: t for t in signed_rank_tests(sub, present, baseline)}
+            for p in present:
+                if p == baseline:
                     continue
                 try:
                     c = paired_comparison(sub, p, baseline, n_boot=n_boot, seed=seed)
                 except ValueError:
                     continue
+                t = tests.get(p)
+                time_diff = math.nan
+                if "move_time" in sub.columns:
+                    a_time, b_time = paired_values(sub, p, baseline, "move_time")
+                    time_diff = float(np.mean(a_time - b_time)) if a_time.size else math.nan
                 body.append(
                     [
                         f"`{p}`",
@@ -253,15 +301,99 @@ def _comparison_table(
                         sset,
                         str(c.n_pairs),
                         _fmt(_deg(c.mean_difference)),
-                        f"[{_fmt(_deg(c.ci_low))}, {_fmt(_deg(c.ci_high))}]",
+                        _interval(c.n_pairs, c.ci_low, c.ci_high),
                         _fmt(c.ratio),
+                        "n/a" if t is None else _fmt(t.p_holm, 2),
+                        "n/a" if t is None else _verdict(t.verdict(), c.n_pairs),
+                        f"{time_diff:+.2f}",
                     ]
                 )
     return [
         f"### paired comparison against `{baseline}` (residual swing)",
         "",
         f"Same scenarios and seeds; difference = policy - {baseline}; percentile bootstrap"
-        f" over the pairs ({n_boot} resamples, seed {seed}).",
+        f" over the pairs ({n_boot} resamples, seed {seed}), an interval only over at least"
+        f" {MIN_PAIRS} pairs; Wilcoxon signed-rank test of the pairs, Holm-corrected over the"
+        " policies of each drive and set; verdict at 5 %; the move time difference is the"
+        " mean over the same pairs.",
+        "",
+        *_table(header, body),
+        "",
+    ]
+
+
+def _interval(n_pairs: int, low: float, high: float) -> str:
+    """Return the bootstrap interval in degrees ("too few draws" under :data:`MIN_PAIRS`)."""
+    if n_pairs < MIN_PAIRS:
+        return "too few draws"
+    return f"[{_fmt(_deg(low))}, {_fmt(_deg(high))}]"
+
+
+def _verdict(verdict: str, n_pairs: int) -> str:
+    """Return a signed-rank verdict in words (lower residual swing: better)."""
+    if n_pairs < MIN_PAIRS and verdict == "no difference":
+        return "too few draws"
+    return {"lower": "better", "higher": "worse"}.get(verdict, verdict)
+
+
+def best_policy_table(result: EvaluationResult, n_boot: int = 2000, seed: int = 0) -> list[str]:
+    """Per env, drive and scenario set: the best policy and its margin over the runner-up.
+
+    Best: the lowest mean residual swing over the set's episodes; the margin
+    is the paired difference to the runner-up with its bootstrap interval
+    (over at least :data:`MIN_PAIRS` pairs), and the Wilcoxon test of the best
+    against every other policy of the set (Holm-corrected): how many it
+    beats at 5 %.
+    """
+    header = [
+        "env",
+        "drive",
+        "scenario set",
+        "best",
+        "residual (deg)",
+        "runner-up",
+        "residual (deg)",
+        "difference (deg), 95 % CI",
+        "beats (Wilcoxon, Holm, 5 %)",
+    ]
+    body = []
+    for env_id in result.unique("env_id"):
+        env_rows = result.select(env_id=env_id)
+        for d in env_rows.unique("drive"):
+            for sset in env_rows.unique("scenario_set"):
+                sub = env_rows.select(drive=d, scenario_set=sset)
+                means = {
+                    p: _mean(sub.select(policy=p), "residual_swing") for p in sub.unique("policy")
+                }
+                ranked = sorted(means, key=lambda p: means[p])
+                if len(ranked) < 2:
+                    continue
+                best, second = ranked[0], ranked[1]
+                c = paired_comparison(sub, best, second, n_boot=n_boot, seed=seed)
+                tests = signed_rank_tests(sub, ranked, best)
+                beaten = sum(t.verdict() == "higher" for t in tests)
+                diff = (
+                    f"{_fmt(_deg(c.mean_difference))} {_interval(c.n_pairs, c.ci_low, c.ci_high)}"
+                )
+                body.append(
+                    [
+                        env_name(env_id),
+                        d,
+                        sset,
+                        f"`{best}`",
+                        _fmt(_deg(means[best])),
+                        f"`{second}`",
+                        _fmt(_deg(means[second])),
+                        diff,
+                        f"{beaten} of {len(tests)}",
+                    ]
+                )
+    return [
+        "## best policy per scenario set",
+        "",
+        "Lowest mean residual swing; the difference is best - runner-up on the same episodes"
+        " (percentile bootstrap); the Wilcoxon column counts the policies whose residual swing"
+        " the best one's is significantly below.",
         "",
         *_table(header, body),
         "",

@@ -149,6 +149,17 @@ def rollout(
     )
 
 
+def plant_env(scenario: Scenario, plant_kwargs: dict[str, Any]) -> Any:
+    """Return the scenario's plant env: ``plant_kwargs``, seen through its sensors (if any)."""
+    env = make_env(scenario.env_id, **plant_kwargs)
+    sensor = scenario.sensor_kwargs()
+    if sensor:
+        from crane_envs.sensors import SensorNoise
+
+        env = SensorNoise(env, **sensor)
+    return env
+
+
 def _lowest_frequency(env: Any) -> float:
     model = env.unwrapped.modal_model()
     return float(np.min(model.frequencies))
@@ -209,9 +220,9 @@ def run_jobs(
                     nominal_env.close()
             policy, model_frequency = built[key]
             plant_kwargs = {**nominal_kwargs, **dict(sc.plant)}
-            env_key = (sc.env_id, freeze(plant_kwargs))
+            env_key = (sc.env_id, freeze(plant_kwargs), sc.sensor)
             if env_key not in envs:
-                envs[env_key] = make_env(sc.env_id, **plant_kwargs)
+                envs[env_key] = plant_env(sc, plant_kwargs)
             env = envs[env_key]
             result = rollout(env, policy, sc.seed, sc.reset_options())
             u = env.unwrapped
@@ -229,6 +240,8 @@ def run_jobs(
                 "payload_mass": getattr(config, "payload_mass", None),
                 "damping_ratio": getattr(config, "damping_ratio", None),
                 "initial_swing": sc.initial_swing,
+                "wind_speed": getattr(getattr(u, "wind", None), "mean_speed", 0.0),
+                "angle_noise": float(sc.sensor_kwargs().get("angle_noise", 0.0)),
                 "model_frequency": model_frequency,
                 "plant_frequency": _lowest_frequency(env),
                 "reference_duration": float(getattr(u, "reference_duration", math.nan)),
@@ -259,7 +272,7 @@ def record_traces(policies: Sequence[PolicySpec], scenario: Scenario) -> dict[st
             policy = spec.build(nominal_env)
         finally:
             nominal_env.close()
-        env = make_env(scenario.env_id, **{**nominal_kwargs, **dict(scenario.plant)})
+        env = plant_env(scenario, {**nominal_kwargs, **dict(scenario.plant)})
         try:
             out[spec.name] = rollout(
                 env, policy, scenario.seed, scenario.reset_options(), record_trace=True

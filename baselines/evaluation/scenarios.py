@@ -31,12 +31,20 @@ from typing import Any
 import numpy as np
 
 __all__ = [
+    "CAMPAIGN_DRAWS",
+    "CAMPAIGN_RANGES",
     "DEFAULT_SCENARIO_SETS",
     "DRIVES",
+    "FULL_SIZE_SCALE",
     "SCENARIO_SETS",
+    "SENSORS",
+    "WIND_DIRECTION",
+    "WIND_PLANT",
+    "WIND_SPEEDS",
     "Scenario",
     "ScenarioSet",
     "build_scenarios",
+    "campaign_scenarios",
     "damping_scenarios",
     "disturbance_scenarios",
     "env_name",
@@ -47,6 +55,9 @@ __all__ = [
     "mass_scenarios",
     "nominal_plant",
     "nominal_scenarios",
+    "sensor_scenarios",
+    "wide_scenarios",
+    "wind_scenarios",
 ]
 
 
@@ -163,6 +174,9 @@ class Scenario:
         nominal model's (fraction; descriptive).
     initial_swing : float
         Initial swing angle set by ``options["swing"]`` (rad; descriptive).
+    sensor : mapping, optional
+        Keyword arguments of a :class:`~crane_envs.sensors.SensorNoise`
+        wrapper the plant env is seen through (empty: exact sensors).
     """
 
     env_id: str
@@ -174,12 +188,17 @@ class Scenario:
     options: Any = ()
     frequency_error: float = 0.0
     initial_swing: float = 0.0
+    sensor: Any = ()
 
     def __post_init__(self) -> None:
         """Freeze the mappings into sorted tuples."""
-        for name in ("env_kwargs", "plant", "options"):
+        for name in ("env_kwargs", "plant", "options", "sensor"):
             object.__setattr__(self, name, frozen_items(getattr(self, name)))
         object.__setattr__(self, "seed", int(self.seed))
+
+    def sensor_kwargs(self) -> dict[str, Any]:
+        """Arguments of the :class:`~crane_envs.sensors.SensorNoise` on the plant (none: exact)."""
+        return dict(self.sensor)
 
     def nominal_env_kwargs(self) -> dict[str, Any]:
         """Keyword arguments of the nominal (design) env, without a policy's own."""
@@ -447,6 +466,218 @@ def disturbance_scenarios(
     ]
 
 
+FULL_SIZE_SCALE = 25.0
+"""Length scale between a full-size crane and the laboratory ones (25 m of cable to 1 m)."""
+
+WIND_SPEEDS: Mapping[str, float] = {
+    "calm": 0.0,
+    "light": 3.3 / math.sqrt(FULL_SIZE_SCALE),
+    "moderate": 7.9 / math.sqrt(FULL_SIZE_SCALE),
+    "strong": 13.8 / math.sqrt(FULL_SIZE_SCALE),
+}
+r"""Mean winds of the ``wind`` set (m/s): the tops of Beaufort 2 (light breeze, 3.3 m/s), 4
+(moderate breeze, 7.9 m/s) and 6 (strong breeze, 13.8 m/s, about where crane work stops)
+at a full-size crane, Froude-scaled to the laboratory cranes (speeds by :math:`1/\sqrt{25}`):
+0.66, 1.58 and 2.76 m/s."""
+
+WIND_PLANT: Mapping[str, Any] = {
+    "turbulence": "kaimal",
+    "turbulence_intensity": 0.2,
+    "turbulence_length_scale": 8.1 * 0.7 * 30.0 / FULL_SIZE_SCALE,
+    "payload_area": 0.5 * 1.225 * 1.2 * 4.0 / 5000.0 * FULL_SIZE_SCALE / (0.5 * 1.225 * 1.05),
+}
+r"""The wind's other arguments in every windy scenario: Kaimal turbulence of intensity 0.2
+(IEC 61400-1's class A reference is 0.16 at hub height; near the ground it is higher), its
+length scale :math:`8.1 \times 0.7 z` at a full-size payload height z = 30 m (IEC 61400-1),
+scaled by 1/25 (6.8 m); and a payload drag per unit mass 25 times a full-size load's
+(a 2 m x 2 m face, Cd 1.2, 5 t: Froude similarity keeps the drag-to-weight ratio), on the
+laboratory payload of 1 kg with Cd 1.05: an area of 0.0229 m^2 (a 0.15 m cube)."""
+
+WIND_DIRECTION: Mapping[str, float] = {"PlanarCrane-v0": 0.0, "TowerCrane-v0": 0.5 * math.pi}
+"""Wind direction (rad) per crane: along the rail; across the jib, along the base's travel."""
+
+
+def _wind_plant(env_id: str, speed: float) -> dict[str, Any]:
+    """Plant arguments of a wind of mean ``speed`` (m/s) on ``env_id`` (none in calm air)."""
+    if speed == 0.0:
+        return {}
+    direction = WIND_DIRECTION.get(env_name(env_id), 0.0)
+    return {"wind_speed": float(speed), "wind_direction": direction, **WIND_PLANT}
+
+
+def wind_scenarios(
+    env_id: str,
+    seeds: int | Sequence[int] = 3,
+    *,
+    speeds: Mapping[str, float] = WIND_SPEEDS,
+    env_kwargs: Mapping[str, Any] | None = None,
+    options: Mapping[str, Any] | None = None,
+) -> list[Scenario]:
+    """Mean winds with Kaimal turbulence (:data:`WIND_SPEEDS`, :data:`WIND_PLANT`).
+
+    The policies are designed in calm air; the plant has the wind.
+
+    Parameters
+    ----------
+    env_id : str
+        A crane env id.
+    seeds : int or sequence of int
+        Number of seeds or the seeds (each draws the move and the turbulence).
+    speeds : mapping of str to float
+        Label and mean wind speed (m/s, in [0, 60]).
+    env_kwargs : mapping, optional
+        Nominal configuration.
+    options : mapping, optional
+        Reset options.
+    """
+    _check_each(
+        list(speeds.values()), lambda v: math.isfinite(v) and 0.0 <= v <= 60.0,
+        "wind speeds must be in [0, 60] m/s",
+    )  # fmt: skip
+    plants = [
+        (f"{label} {v:.2f} m/s" if v else label, _wind_plant(env_id, v), 0.0)
+        for label, v in speeds.items()
+    ]
+    return _plant_scenarios(env_id, seeds, "wind", plants, env_kwargs, options)
+
+
+def _cable_plant(env_id: str, env_kwargs: Mapping[str, Any] | None, length: float) -> dict:
+    """Plant arguments of a cable of ``length`` (m), the hoist's range widened to hold it."""
+    plant: dict[str, Any] = {"cable_length": length}
+    env = make_env(env_id, **dict(env_kwargs or {}))
+    try:
+        lo, hi = env.unwrapped.config.cable_length_limits
+    finally:
+        env.close()
+    if not lo <= length <= hi:
+        plant["cable_length_limits"] = (min(lo, 0.9 * length), max(hi, 1.1 * length))
+    return plant
+
+
+def wide_scenarios(
+    env_id: str,
+    seeds: int | Sequence[int] = 3,
+    *,
+    errors: Sequence[float] = (-0.4, -0.3, 0.3, 0.4),
+    env_kwargs: Mapping[str, Any] | None = None,
+    options: Mapping[str, Any] | None = None,
+) -> list[Scenario]:
+    r"""Wide natural-frequency errors by the cable length, :math:`l = l_0 / (1 + e)^2`.
+
+    As :func:`frequency_scenarios`; a cable outside the env's hoist range
+    (the tower's 2.5 m, reached at -30 %) widens the range to hold it.
+    """
+    in_range = "frequency errors must be finite and > -1"
+    _check_each(errors, lambda e: math.isfinite(e) and e > -1.0, in_range)
+    l0 = nominal_plant(env_id, env_kwargs)["cable_length"]
+    plants = [
+        (f"frequency {_percent(e)}", _cable_plant(env_id, env_kwargs, l0 / (1.0 + e) ** 2), e)
+        for e in errors
+    ]
+    return _plant_scenarios(env_id, seeds, "wide", plants, env_kwargs, options)
+
+
+SENSORS: Mapping[str, Mapping[str, Any]] = {
+    "exact": {},
+    "noise": {"angle_noise": math.radians(0.1), "rate_noise": math.radians(0.5)},
+    "encoder": {"quantization": 2.0 * math.pi / 4096},
+    "latency": {"latency": 2},
+    "dropout": {"dropout": 0.1},
+    "all": {
+        "angle_noise": math.radians(0.1),
+        "rate_noise": math.radians(0.5),
+        "quantization": 2.0 * math.pi / 4096,
+        "latency": 2,
+        "dropout": 0.1,
+    },
+}
+"""The ``sensor`` set's swing sensors (:class:`~crane_envs.sensors.SensorNoise` arguments):
+Gaussian noise of 0.1 deg and 0.5 deg/s (an inclinometer or a camera's marker fit), a
+12-bit encoder (0.088 deg), a latency of 2 control steps (40 ms: a 25 Hz camera frame), 10 %
+dropped samples, and all of them."""
+
+
+def sensor_scenarios(
+    env_id: str,
+    seeds: int | Sequence[int] = 3,
+    *,
+    sensors: Mapping[str, Mapping[str, Any]] = SENSORS,
+    env_kwargs: Mapping[str, Any] | None = None,
+    options: Mapping[str, Any] | None = None,
+) -> list[Scenario]:
+    """Return the nominal plant seen through imperfect swing sensors (:data:`SENSORS`).
+
+    Only the policies that read the swing (feedback, agents) see a difference.
+    """
+    return [
+        Scenario(env_id, "sensor", label, s, env_kwargs or {}, {}, options or {}, sensor=kw)
+        for label, kw in sensors.items()
+        for s in _seeds(seeds)
+    ]
+
+
+CAMPAIGN_DRAWS = 200
+"""Draws of the ``campaign`` set."""
+
+CAMPAIGN_RANGES: Mapping[str, tuple[float, float]] = {
+    "frequency_error": (-0.4, 0.4),
+    "mass_ratio": (0.5, 2.0),
+    "damping_ratio": (0.0, 0.05),
+    "wind_speed": (0.0, WIND_SPEEDS["strong"]),
+    "angle_noise": (0.0, math.radians(0.2)),
+}
+"""The campaign's factors and ranges: frequency error (fraction, by the cable length),
+payload mass ratio (log-uniform), damping ratio, mean wind (m/s, with :data:`WIND_PLANT`'s
+turbulence) and swing-angle noise (rad; rate noise 5/s times it)."""
+
+
+def campaign_scenarios(
+    env_id: str,
+    seeds: int | Sequence[int] = 3,
+    *,
+    draws: int = CAMPAIGN_DRAWS,
+    design_seed: int = 0,
+    env_kwargs: Mapping[str, Any] | None = None,
+    options: Mapping[str, Any] | None = None,
+) -> list[Scenario]:
+    """One Latin-hypercube design over :data:`CAMPAIGN_RANGES`, the same for every policy.
+
+    ``draws`` points of :class:`scipy.stats.qmc.LatinHypercube` (seeded by
+    ``design_seed``), scaled to the ranges (the mass ratio in log); draw
+    ``i`` runs with seed ``i`` (its move and turbulence). ``seeds`` is not
+    used: the draws are the campaign's sample.
+    """
+    from scipy.stats import qmc
+
+    if int(draws) < 1:
+        raise ValueError(f"draws must be >= 1, got {draws!r}")
+    unit = qmc.LatinHypercube(d=len(CAMPAIGN_RANGES), seed=design_seed).random(int(draws))
+    nominal = nominal_plant(env_id, env_kwargs)
+    out = []
+    for i, u in enumerate(unit):
+        (e_lo, e_hi), (m_lo, m_hi), (z_lo, z_hi), (w_lo, w_hi), (n_lo, n_hi) = (
+            CAMPAIGN_RANGES.values()
+        )
+        e = e_lo + (e_hi - e_lo) * u[0]
+        mass = m_lo * (m_hi / m_lo) ** u[1]
+        zeta = z_lo + (z_hi - z_lo) * u[2]
+        wind = w_lo + (w_hi - w_lo) * u[3]
+        noise = n_lo + (n_hi - n_lo) * u[4]
+        plant = {
+            **_cable_plant(env_id, env_kwargs, nominal["cable_length"] / (1.0 + e) ** 2),
+            "payload_mass": nominal["payload_mass"] * mass,
+            "damping_ratio": zeta,
+            **_wind_plant(env_id, wind),
+        }
+        sensor = {"angle_noise": noise, "rate_noise": 5.0 * noise} if noise > 0.0 else {}
+        scenario = Scenario(
+            env_id, "campaign", f"draw {i}", i, env_kwargs or {}, plant, options or {},
+            frequency_error=float(e), sensor=sensor,
+        )  # fmt: skip
+        out.append(scenario)
+    return out
+
+
 @dataclass(frozen=True)
 class ScenarioSet:
     """A named scenario set: its builder and how the reports and the command describe it.
@@ -501,6 +732,32 @@ SCENARIO_SETS: dict[str, ScenarioSet] = {
             disturbance_scenarios,
             "initial swing",
             "an initial swing of 2 and 5 deg",
+        ),
+        ScenarioSet(
+            "wind",
+            wind_scenarios,
+            "wind (Kaimal turbulence)",
+            "calm, light 0.66, moderate 1.58, strong 2.76 m/s mean wind with Kaimal "
+            "turbulence (full-size Beaufort 2, 4, 6, Froude-scaled)",
+        ),
+        ScenarioSet(
+            "wide",
+            wide_scenarios,
+            "wide natural-frequency error (cable length)",
+            "natural-frequency errors -40, -30, +30, +40 %",
+        ),
+        ScenarioSet(
+            "sensor",
+            sensor_scenarios,
+            "swing sensors",
+            "exact, noisy (0.1 deg), 12-bit encoder, 40 ms latency, 10 % dropout, all",
+        ),
+        ScenarioSet(
+            "campaign",
+            campaign_scenarios,
+            "campaign (Latin hypercube)",
+            f"{CAMPAIGN_DRAWS} Latin-hypercube draws over frequency error +-40 %, mass "
+            "x0.5-2, damping 0-0.05, wind 0-2.76 m/s, angle noise 0-0.2 deg (--seeds unused)",
         ),
     )
 }

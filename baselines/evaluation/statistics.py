@@ -1,9 +1,13 @@
-"""Statistics of an evaluation: paired bootstrap comparisons of two policies.
+"""Statistics of an evaluation: paired bootstrap comparisons and signed-rank tests.
 
 :func:`paired_comparison` compares two policies episode by episode on the
 scenarios and seeds they share: the mean paired difference of a metric, the
 ratio of its means, and percentile bootstrap confidence intervals of both,
 drawn by a seeded numpy Generator (the same call gives the same interval).
+:func:`signed_rank_tests` tests several policies against one by Wilcoxon's
+signed-rank test on the same pairs (:func:`scipy.stats.wilcoxon`), with
+Holm's correction over the policies (:func:`holm`). Reports print an
+interval only over at least :data:`MIN_PAIRS` pairs.
 """
 
 from __future__ import annotations
@@ -16,7 +20,17 @@ import numpy as np
 
 from baselines.evaluation.table import EvaluationResult
 
-__all__ = ["PAIR_KEY", "PairedComparison", "paired_comparison", "ratio"]
+__all__ = [
+    "MIN_PAIRS",
+    "PAIR_KEY",
+    "PairedComparison",
+    "SignedRankTest",
+    "holm",
+    "paired_comparison",
+    "paired_values",
+    "ratio",
+    "signed_rank_tests",
+]
 
 PAIR_KEY = ("env_id", "drive", "scenario_set", "scenario", "seed")
 """Columns that pair the rows of two policies (the identifiers but ``policy``)."""
@@ -182,3 +196,128 @@ def paired_comparison(
         int(n_boot),
         int(seed),
     )
+
+
+MIN_PAIRS = 20
+"""Fewer paired episodes than this and a report prints "too few draws" instead of an interval."""
+
+
+@dataclass(frozen=True)
+class SignedRankTest:
+    """A Wilcoxon signed-rank test of two policies' paired episodes, with Holm's correction.
+
+    Attributes
+    ----------
+    policy_a, policy_b : str
+        The policies; the test is of the paired differences ``a - b``.
+    n_pairs : int
+        Matched episodes.
+    statistic : float
+        :func:`scipy.stats.wilcoxon`'s statistic (NaN if every difference is zero).
+    p_value : float
+        Two-sided p-value (1 if every difference is zero).
+    p_holm : float
+        The p-value after Holm's step-down correction over the family it was tested in.
+    median_difference : float
+        Median of the paired differences (the metric's unit).
+    rank_balance : float
+        Sum of the signed ranks of the non-zero differences, ``W+ - W-``:
+        its sign is the direction the test detects (negative: a lower).
+    """
+
+    policy_a: str
+    policy_b: str
+    n_pairs: int
+    statistic: float
+    p_value: float
+    p_holm: float
+    median_difference: float
+    rank_balance: float = 0.0
+
+    def verdict(self, alpha: float = 0.05) -> str:
+        """Return ``"lower"``/``"higher"`` (a's metric than b's) at ``alpha`` after Holm, or not.
+
+        ``"no difference"`` when the Holm-corrected p-value is ``alpha`` or more.
+        """
+        if self.p_holm >= alpha:
+            return "no difference"
+        return "lower" if self.rank_balance < 0.0 else "higher"
+
+
+def paired_values(
+    result: EvaluationResult, policy_a: str, policy_b: str, metric: str = "residual_swing"
+) -> tuple[np.ndarray, np.ndarray]:
+    """Return the metric of two policies on the episodes they share (:data:`PAIR_KEY`)."""
+
+    def table(policy: str) -> dict[tuple[Any, ...], float]:
+        return {
+            tuple(r[k] for k in PAIR_KEY): float(r[metric])
+            for r in result.rows
+            if r["policy"] == policy and r[metric] is not None
+        }
+
+    ta, tb = table(policy_a), table(policy_b)
+    keys = [k for k in ta if k in tb]
+    return np.array([ta[k] for k in keys]), np.array([tb[k] for k in keys])
+
+
+def holm(p_values: list[float]) -> list[float]:
+    """Return Holm's step-down adjusted p-values (family-wise error), in the input's order.
+
+    A NaN p-value (a test that could not be made) counts as 1.
+    """
+    p_values = [1.0 if math.isnan(p) else float(p) for p in p_values]
+    m = len(p_values)
+    order = sorted(range(m), key=lambda i: p_values[i])
+    adjusted = [0.0] * m
+    running = 0.0
+    for rank, i in enumerate(order):
+        running = max(running, min(1.0, (m - rank) * p_values[i]))
+        adjusted[i] = running
+    return adjusted
+
+
+def signed_rank_tests(
+    result: EvaluationResult,
+    policies: list[str],
+    against: str,
+    metric: str = "residual_swing",
+) -> list[SignedRankTest]:
+    """Wilcoxon signed-rank tests of each of ``policies`` against ``against``, Holm-corrected.
+
+    The family is the tests of this call: ``scipy.stats.wilcoxon`` on each
+    policy's paired differences with ``against`` (two-sided; zero
+    differences dropped, ``zero_method="wilcox"``), then Holm's correction
+    over the policies. Policies sharing no episode with ``against`` are left out.
+    """
+    from scipy.stats import rankdata, wilcoxon
+
+    raw: list[tuple[str, int, float, float, float, float]] = []
+    for p in policies:
+        if p == against:
+            continue
+        a, b = paired_values(result, p, against, metric)
+        if a.size == 0:
+            continue
+        d = a - b
+        if np.all(d == 0.0):
+            raw.append((p, int(a.size), math.nan, 1.0, 0.0, 0.0))
+            continue
+        test = wilcoxon(a, b, zero_method="wilcox", alternative="two-sided")
+        nonzero = d[d != 0.0]
+        balance = float(np.sum(np.sign(nonzero) * rankdata(np.abs(nonzero))))
+        raw.append(
+            (
+                p,
+                int(a.size),
+                float(test.statistic),
+                float(test.pvalue),
+                float(np.median(d)),
+                balance,
+            )
+        )
+    adjusted = holm([r[3] for r in raw])
+    return [
+        SignedRankTest(p, against, n, stat, pv, ph, med, bal)
+        for (p, n, stat, pv, med, bal), ph in zip(raw, adjusted, strict=True)
+    ]

@@ -29,6 +29,8 @@ UNITS: dict[str, str] = {
     "payload_mass": "kg",
     "damping_ratio": "1",
     "initial_swing": "rad",
+    "wind_speed": "m/s (mean, at the plant)",
+    "angle_noise": "rad (std of the swing sensor's noise)",
     "model_frequency": "rad/s (lowest mode of the nominal model)",
     "plant_frequency": "rad/s (lowest mode of the plant)",
     "reference_duration": "s",

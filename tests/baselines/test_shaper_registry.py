@@ -69,11 +69,13 @@ def test_the_comparison_is_derived_from_the_table():
     compared = [i.name for i in S.shaper_infos(inputs="single", compared=True)]
     assert "zvdn" not in compared and "si" not in compared
     planar = ev.planar_policy_specs()
-    assert list(planar) == ["unshaped", *compared]
-    assert ev.DEFAULT_POLICIES[ev.PLANAR_ID] == ("unshaped", *compared)
+    feedback = list(ev.FEEDBACK[ev.PLANAR_ID])
+    assert list(planar) == ["unshaped", *compared, *feedback]
+    assert ev.DEFAULT_POLICIES[ev.PLANAR_ID] == ("unshaped", *compared, *feedback)
     multi = [i.name for i in S.shaper_infos(inputs="multi", compared=True)]
     benchmark = [i.name for i in S.shaper_infos(inputs="single") if i.benchmark]
-    assert ev.DEFAULT_POLICIES[ev.TOWER_ID] == ("unshaped", *benchmark, *multi)
+    tower_feedback = tuple(ev.FEEDBACK[ev.TOWER_ID])
+    assert ev.DEFAULT_POLICIES[ev.TOWER_ID] == ("unshaped", *benchmark, *multi, *tower_feedback)
     # descriptions carry the label and the parameters
     assert planar["ei2hump"].description == (
         "EI2HUMP (vtol = 0.005) shaping of the trolley's motion"

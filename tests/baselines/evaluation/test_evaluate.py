@@ -188,7 +188,7 @@ def test_shaped_over_unshaped_residual_follows_the_sensitivity_curve(reduced):
         (["--env", "gantry"], ["planar", "tower", "crane_envs/PlanarCrane-v0"]),
         (["--policies", "zv,bogus"], ["unshaped", "zvd", "mi_zv", "solver"]),
         (["--env", "planar", "--policies", "mi_zv"], ["unshaped", "zv", "um_zv"]),
-        (["--scenarios", "nominal,wind"], ["nominal", "frequency", "mass", "damping"]),
+        (["--scenarios", "nominal,gale"], ["nominal", "frequency", "wind", "wide", "campaign"]),
         (["--drive", "fast"], ["ideal", "realistic", "both"]),
         (["--seeds", "0"], [">= 1"]),
     ],
@@ -269,7 +269,7 @@ def test_plant_error_sets_set_what_they_say():
     names = [sc.scenario_set for sc in ev.build_scenarios(list(ev.SCENARIO_SETS), ev.PLANAR_ID, 1)]
     assert list(dict.fromkeys(names)) == list(ev.SCENARIO_SETS)
     with pytest.raises(ValueError, match="nominal"):
-        ev.build_scenarios(["wind"], ev.PLANAR_ID, 1)
+        ev.build_scenarios(["gale"], ev.PLANAR_ID, 1)
 
 
 @pytest.mark.parametrize("env_id", [ev.PLANAR_ID, ev.TOWER_ID])
