@@ -217,6 +217,9 @@ def summary_markdown(
                     row.append(_completed(sub))
                     body.append(row)
             lines += [*_table(header, body), ""]
+            if sset in PER_SCENARIO_SETS:
+                title = SCENARIO_SETS[sset].title if sset in SCENARIO_SETS else sset
+                lines += _per_scenario_table(set_rows, title, drives, policies)
         if "frequency" in env_rows.unique("scenario_set"):
             lines += _robustness_table(env_rows, drives, policies)
         if baseline in policies:
@@ -250,6 +253,41 @@ def _robustness_table(
         "",
         "Plant frequency = (1 + error) x the nominal model's, by the cable length;"
         " 0 % is the nominal set.",
+        "",
+        *_table(header, body),
+        "",
+    ]
+
+
+PER_SCENARIO_SETS = ("wind", "wide", "sensor")
+"""Scenario sets whose summary shows each scenario in a column (:func:`_per_scenario_table`)."""
+
+
+def _per_scenario_table(
+    set_rows: EvaluationResult, title: str, drives: Sequence[str], policies: Sequence[str]
+) -> list[str]:
+    """Residual swing (deg), move time (s) and moves completed per policy and scenario."""
+    scenarios = set_rows.unique("scenario")
+    header = ["policy", "drive", *scenarios]
+    body = []
+    for d in drives:
+        for p in policies:
+            sub = set_rows.select(drive=d, policy=p)
+            if not len(sub):
+                continue
+            cells = []
+            for name in scenarios:
+                at = sub.select(scenario=name)
+                if not len(at):
+                    cells.append("n/a")
+                    continue
+                res, time = _fmt(_deg(_mean(at, "residual_swing"))), _mean(at, "move_time")
+                cells.append(f"{res} / {time:.1f} s / {_completed(at)}")
+            body.append([f"`{p}`", d, *cells])
+    return [
+        f"### per scenario: {title}",
+        "",
+        "Mean residual swing (deg) / mean move time (s) / moves completed, over the seeds.",
         "",
         *_table(header, body),
         "",

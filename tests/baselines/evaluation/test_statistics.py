@@ -390,3 +390,23 @@ def test_best_policy_is_not_said_to_beat_a_policy_lower_in_most_pairs(n):
 def test_holm_counts_a_nan_p_value_as_one_in_any_order():
     assert holm([math.nan, 0.01]) == [1.0, 0.02]
     assert holm([0.01, math.nan]) == [0.02, 1.0]
+
+
+def test_sets_of_few_scenarios_get_a_column_per_scenario_with_completions():
+    rows = []
+    for seed in range(4):
+        for scenario, value in (("calm", 0.001), ("strong 2.76 m/s", 0.02)):
+            for policy, scale in (("unshaped", 10.0), ("lqr", 1.0)):
+                row = _row(policy, seed, scale * value, scenario=scenario, scenario_set="wind")
+                row["move_completed"] = not (policy == "lqr" and scenario != "calm" and seed < 3)
+                row["move_time"] = 20.0 if not row["move_completed"] else 4.0
+                rows.append(row)
+    text = summary_markdown(EvaluationResult(rows), n_boot=100)
+    lines = text.splitlines()
+    start = lines.index("### per scenario: wind (Kaimal turbulence)")
+    header = next(line for line in lines[start:] if line.startswith("| policy"))
+    assert header == "| policy | drive | calm | strong 2.76 m/s |"
+    lqr = next(line for line in lines[start:] if line.startswith("| `lqr`"))
+    calm = f"{math.degrees(0.001):.3g} / 4.0 s / 100 %"
+    strong = f"{math.degrees(0.02):.3g} / {(3 * 20.0 + 4.0) / 4:.1f} s / 25 %"
+    assert lqr == f"| `lqr` | ideal | {calm} | {strong} |"
