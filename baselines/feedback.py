@@ -20,7 +20,9 @@ Singhose, :math:`\ddot q_l + 2\zeta_l\omega_l\dot q_l + \omega_l^2 q_l =
 drive that reaches the command :math:`u_j` within the step at constant
 acceleration :math:`a_j = (u_j - v_j)/T`: :math:`v_j^+ = u_j`,
 :math:`p_j^+ = p_j + T (v_j + u_j)/2`, and the modes by the zero-order hold
-of the acceleration (:func:`scipy.linalg.expm` of the augmented matrix). The
+of the acceleration (:func:`scipy.linalg.expm` of the augmented matrix); an
+ideal drive jumps to the command at the step's start (:math:`p_j^+ = p_j +
+T u_j`, the velocity change an impulse into the modes). The
 inputs the policy does not drive follow their raw reference; their
 accelerations enter the modes as a known excitation :math:`w_k`.
 
@@ -173,7 +175,12 @@ class CraneModel:
     others: tuple[str, ...]
 
 
-def crane_model(model: Any, inputs: Sequence[str], control_dt: float) -> CraneModel:
+def crane_model(
+    model: Any,
+    inputs: Sequence[str],
+    control_dt: float,
+    ideal: Mapping[str, bool] | None = None,
+) -> CraneModel:
     """Return the discrete linear model of the actuated ``inputs`` and the modes the inputs excite.
 
     Parameters
@@ -184,6 +191,10 @@ def crane_model(model: Any, inputs: Sequence[str], control_dt: float) -> CraneMo
         The actuated inputs (a subset of ``model.input_names``).
     control_dt : float
         Control step (s), > 0.
+    ideal : mapping of str to bool, optional
+        Per input, whether its drive is ideal: its velocity jumps to the
+        command at the step's start (an impulse of acceleration) instead of
+        reaching it at constant acceleration within the step. Default: none is.
     """
     gains = np.asarray(model.input_gains, dtype=float)
     cols = [model.input_index(n) for n in inputs]
@@ -195,10 +206,14 @@ def crane_model(model: Any, inputs: Sequence[str], control_dt: float) -> CraneMo
     k, p, t = len(inputs), len(modes), float(control_dt)
     n = 2 * k + 2 * p
     a, b, e = np.zeros((n, n)), np.zeros((n, k)), np.zeros((n, len(others)))
-    for j in range(k):
+    jumps = dict(ideal or {})
+    for j, name in enumerate(inputs):
         a[2 * j, 2 * j] = 1.0
-        a[2 * j, 2 * j + 1] = 0.5 * t
-        b[2 * j, j] = 0.5 * t
+        if jumps.get(name, False):
+            b[2 * j, j] = t  # p+ = p + T u
+        else:
+            a[2 * j, 2 * j + 1] = 0.5 * t
+            b[2 * j, j] = 0.5 * t
         b[2 * j + 1, j] = 1.0  # v+ = u
     for i, m in enumerate(modes):
         w, z = float(model.frequencies[m]), float(model.damping_ratios[m])
@@ -206,12 +221,14 @@ def crane_model(model: Any, inputs: Sequence[str], control_dt: float) -> CraneMo
         hold = scipy.linalg.expm(cont * t)  # zero-order hold of a unit modal force
         r = 2 * k + 2 * i
         a[r : r + 2, r : r + 2] = hold[:2, :2]
-        gamma = hold[:2, 2] / t  # per unit velocity change over the step
-        for j, col in enumerate(cols):
+        ramp = hold[:2, 2] / t  # per unit velocity change at constant acceleration
+        jump = hold[:2, 1]  # per unit velocity change at the step's start
+        for j, (name, col) in enumerate(zip(inputs, cols, strict=True)):
+            gamma = jump if jumps.get(name, False) else ramp
             a[r : r + 2, 2 * j + 1] -= gains[m, col] * gamma  # a_j = (u_j - v_j) / T
             b[r : r + 2, j] += gains[m, col] * gamma
-        for j, col in enumerate(other_cols):
-            e[r : r + 2, j] = gains[m, col] * gamma
+        for j, (name, col) in enumerate(zip(others, other_cols, strict=True)):
+            e[r : r + 2, j] = gains[m, col] * (jump if jumps.get(name, False) else ramp)
     names = [f"{n}.{q}" for n in inputs for q in ("position", "velocity")]
     names += [f"{model.mode_names[m]}.{q}" for m in modes for q in ("angle", "rate")]
     return CraneModel(tuple(names), a, b, e, tuple(modes), tuple(others))
@@ -331,7 +348,8 @@ class FeedbackPolicy:
         self.kind = kind
         self.actuated = tuple(u.actuated)
         modal = u.modal_model()
-        self.model = crane_model(modal, self.actuated, float(u.control_dt))
+        ideal = {n: bool(spec.ideal) for n, spec in u.drive_specs.items()}
+        self.model = crane_model(modal, self.actuated, float(u.control_dt), ideal)
         for m in self.model.modes:
             if modal.mode_names[m] not in MODE_ENTRIES:
                 raise ValueError(
@@ -580,7 +598,8 @@ def _pd_gain(env: Any) -> FloatArray:
     u = getattr(env, "unwrapped", env)
     modal = u.modal_model()
     inputs = tuple(u.actuated)
-    m = crane_model(modal, inputs, float(u.control_dt))
+    ideal = {n: bool(spec.ideal) for n, spec in u.drive_specs.items()}
+    m = crane_model(modal, inputs, float(u.control_dt), ideal)
     k, p = len(inputs), len(m.modes)
     gain = np.zeros((k, 2 * k + 2 * p))
     gains = np.asarray(modal.input_gains)

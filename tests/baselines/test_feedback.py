@@ -19,12 +19,28 @@ from baselines.evaluation import PLANAR_ID, TOWER_ID, planar_policy_specs, rollo
 from crane_envs.sensors import SensorNoise
 
 
-def _step_reference(omega, zeta, gains, x0, u, dt):
-    """One control step of the drives and modes by an ODE (constant acceleration per step)."""
+def _step_reference(omega, zeta, gains, x0, u, dt, ideal=False):
+    """One control step of the drives and modes by an ODE.
+
+    Constant acceleration over the step, or for an ideal drive a velocity jump at its
+    start: the modal rates jump by the gain times the velocity change.
+    """
     k = len(u)
     p0, v0 = x0[0 : 2 * k : 2], x0[1 : 2 * k : 2]
     acc = (np.asarray(u) - v0) / dt
-    q0 = x0[2 * k :]
+    q0 = np.array(x0[2 * k :], dtype=float)
+    if ideal:
+        for i in range(len(omega)):
+            q0[2 * i + 1] += float(np.dot(gains[i], np.asarray(u) - v0))
+        sol = solve_ivp(
+            lambda _t, y: np.concatenate(
+                [[y[2 * i + 1], -w * w * y[2 * i] - 2.0 * z * w * y[2 * i + 1]]
+                 for i, (w, z) in enumerate(zip(omega, zeta, strict=True))]
+            ),
+            (0.0, dt), q0, rtol=1e-12, atol=1e-14, method="DOP853",
+        )  # fmt: skip
+        drives = [x for j in range(k) for x in (p0[j] + u[j] * dt, u[j])]
+        return np.concatenate([drives, sol.y[:, -1]])
 
     def rhs(_t, y):
         out = np.empty_like(y)
@@ -41,12 +57,14 @@ def _step_reference(omega, zeta, gains, x0, u, dt):
     return np.concatenate([drives, sol.y[:, -1]])
 
 
-@pytest.mark.parametrize(("env_id", "damping"), [(PLANAR_ID, 0.0), (PLANAR_ID, 0.04)])
-def test_the_discrete_model_is_one_control_step_of_the_linear_modes(env_id, damping):
-    env = gym.make(env_id, damping_ratio=damping)
+@pytest.mark.parametrize(
+    ("damping", "ideal"), [(0.0, False), (0.04, False), (0.0, True), (0.04, True)]
+)
+def test_the_discrete_model_is_one_control_step_of_the_linear_modes(damping, ideal):
+    env = gym.make(PLANAR_ID, damping_ratio=damping, ideal_drive=ideal)
     u = env.unwrapped
     modal = u.modal_model()
-    m = fb.crane_model(modal, tuple(u.actuated), u.control_dt)
+    m = fb.crane_model(modal, tuple(u.actuated), u.control_dt, {"trolley": ideal})
     rng = np.random.default_rng(3)
     cols = [modal.input_index(a) for a in u.actuated]
     gains = np.asarray(modal.input_gains)[list(m.modes)][:, cols]
@@ -60,6 +78,7 @@ def test_the_discrete_model_is_one_control_step_of_the_linear_modes(env_id, damp
             x0,
             cmd,
             u.control_dt,
+            ideal,
         )
         np.testing.assert_allclose(m.A @ x0 + m.B @ cmd, ref, rtol=1e-9, atol=1e-12)
 
