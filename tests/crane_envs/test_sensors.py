@@ -12,11 +12,14 @@ wrapper, bit for bit across autoresets).
 
 from __future__ import annotations
 
+import math
 import pickle
 
 import gymnasium as gym
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 import crane_envs  # noqa: F401
 from crane_envs.sensors import (
@@ -25,6 +28,7 @@ from crane_envs.sensors import (
     SensorNoiseVector,
     swing_sensor_entries,
 )
+from tests._fuzz import fuzz_settings
 
 PLANAR = "crane_envs/PlanarCrane-v0"
 TOWER = "crane_envs/TowerCrane-v0"
@@ -477,3 +481,44 @@ def test_vector_other_entries_pass_through_and_true_observation_is_the_envs():
         np.testing.assert_array_equal(obs[:, other], expected[:, other])
         obs, *_, info = venv.step(actions)
         expected, *_ = plain.step(actions)
+
+
+SENSOR_RANGES = {
+    "angle_noise": (0.0, 0.5, False),
+    "rate_noise": (0.0, 5.0, False),
+    "quantization": (0.0, 0.1, False),
+    "dropout": (0.0, 1.0, True),
+}
+"""The documented ranges (low, high, high end open) of the float arguments."""
+
+
+@fuzz_settings()
+@given(data=st.data())
+def test_fuzzed_sensor_arguments_are_refused_by_name_or_give_finite_observations(data):
+    kwargs = {}
+    for name in data.draw(st.sets(st.sampled_from([*SENSOR_RANGES, "latency"]), min_size=1)):
+        if name == "latency":
+            kwargs[name] = data.draw(st.one_of(st.integers(-5, 60), st.floats(allow_nan=True)))
+        else:
+            kwargs[name] = data.draw(
+                st.one_of(st.floats(allow_nan=True, allow_infinity=True), st.floats(-0.1, 6.0))
+            )
+
+    def valid(name, value):
+        if name == "latency":
+            return isinstance(value, int) and 0 <= value <= 50
+        lo, hi, open_high = SENSOR_RANGES[name]
+        return math.isfinite(value) and lo <= value and (value < hi if open_high else value <= hi)
+
+    bad = [n for n, v in kwargs.items() if not valid(n, v)]
+    env_id = data.draw(st.sampled_from([PLANAR, TOWER]))
+    if bad:
+        with pytest.raises(ValueError) as err:
+            SensorNoise(gym.make(env_id), **kwargs)
+        assert any(n in str(err.value) for n in bad)
+        return
+    env = SensorNoise(gym.make(env_id), **kwargs)
+    obs, _ = env.reset(seed=data.draw(st.integers(0, 2**31 - 1)))
+    for _ in range(30):
+        obs, *_ = env.step(env.action_space.sample())
+        assert np.all(np.isfinite(obs))
