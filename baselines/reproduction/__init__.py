@@ -2,7 +2,8 @@ r"""Reproduce the seed paper's figures and check its claims on the envs.
 
 ``crane-shaping-reproduce`` (also ``python -m baselines.reproduction``)
 runs, in the registered envs, every time response of Vaughan & Singhose's
-multi-input shaping paper (``shared/seeds/000_cc7eb0b4d60da1f4.txt``) and
+multi-input shaping paper (multi-input vector diagrams, MI-ZV and MI-ZVD, a
+nonlinear mobile tower crane) and
 writes into its output folder (default ``reproduction/``):
 
 ``claims.md``

@@ -1,13 +1,13 @@
 """Fuzzing of every registered env and the domain-randomization wrapper.
 
 Constructor arguments, reset options and actions are drawn with hypothesis
-(profiles in ``conftest.py``). The contract (``shared/DESIGN.md``, "Bad
-input"): an invalid argument or option raises ``ValueError``/``TypeError``
-whose message names it; a valid configuration builds and steps; a non-finite
-or malformed action raises ``ValueError`` and leaves the state exactly as it
-was (the pickled env is byte-identical and its next steps match a twin that
-never saw the bad action); a finite action is clipped to the box and never
-yields a non-finite observation, reward or info value.
+(profiles in ``conftest.py``). The suite's bad-input contract: an invalid
+argument or option raises ``ValueError``/``TypeError`` whose message names it;
+a valid configuration builds and steps; a non-finite or malformed action raises
+``ValueError`` and leaves the state exactly as it was (the pickled env is byte-
+identical and its next steps match a twin that never saw the bad action); a
+finite action is clipped to the box and never yields a non-finite observation,
+reward or info value.
 
 Bugs the fuzzers found are kept as regression tests at the end, each with
 the input and what used to happen.
