@@ -168,6 +168,7 @@ class CraneBatch(Generic[C]):
         held after the last (:meth:`set_wind`)."""
         self.wind_index = np.zeros(self.n, dtype=np.int64)
         """Each crane's control steps since its wind samples were set (its sample index)."""
+        self._still_air = True  # no crane has been given a non-zero wind sample yet
 
     @property
     def windy(self) -> bool:
@@ -219,9 +220,13 @@ class CraneBatch(Generic[C]):
         held[i, m:] = w[-1]
         self.wind_index[i] = 0
         self.drag_per_mass[i] = k
+        if self._still_air and np.any(w):
+            self._still_air = False
 
     def wind_velocity(self) -> FloatArray:
         """Each crane's wind velocity now (m/s), shape ``(n, WIND_AXES)``."""
+        if getattr(self, "_still_air", False):
+            return np.zeros((self.n, self.WIND_AXES))
         last = self.wind_samples.shape[1] - 1
         return self.wind_samples[np.arange(self.n), np.minimum(self.wind_index, last)]
 

@@ -119,6 +119,34 @@ def ramp_cruise_position(
 
 
 @jit
+def still_rows(
+    d: FloatArray, n_inputs: int, n: int, speed_tol: float, acc_tol: float, out: Any
+) -> None:
+    """Write into ``out`` (shape ``(n,)``, bool) whether every drive of each crane is still.
+
+    Drive ``j`` of crane ``i`` is row ``j * n + i`` of the table ``d``; see
+    :meth:`DriveBatch.still` for the rule.
+    """
+    for i in range(n):
+        ok = True
+        for j in range(n_inputs):
+            k = j * n + i
+            v = d[k, VELOCITY]
+            if d[k, PENDING_JUMP] != 0.0:
+                ok = False
+                break
+            if v == 0.0:
+                continue
+            if speed_tol == 0.0 or abs(v) > speed_tol * d[k, VMAX]:
+                ok = False
+                break
+            if d[k, IDEAL] == 0.0 and abs(d[k, ACCELERATION]) > acc_tol * d[k, AMAX]:
+                ok = False
+                break
+        out[i] = ok
+
+
+@jit
 def _effective_command(d: FloatArray, k: int) -> float:
     """Drive ``k``'s command, or 0 where an end stop blocks it."""
     cmd = d[k, COMMAND]
@@ -447,16 +475,15 @@ class DriveBatch:
         fraction each; an ideal drive has no acceleration limit); with the
         default zeros, velocity exactly zero.
         """
-        still = np.ones(self.n, dtype=bool)
-        for d in self.inputs:
-            spec = d.spec
-            stopped = d.velocity == 0.0
-            if speed_tolerance != 0.0:
-                slow = np.abs(d.velocity) <= speed_tolerance * spec.max_speed
-                if not spec.ideal:
-                    slow &= np.abs(d.acceleration) <= acceleration_tolerance * spec.max_acceleration
-                stopped |= slow
-            still &= stopped & (d.pending_jump == 0.0)
+        still = np.empty(self.n, dtype=bool)
+        still_rows(
+            self.table.rows,
+            self._n_inputs,
+            self.n,
+            float(speed_tolerance),
+            float(acceleration_tolerance),
+            still,
+        )
         return still
 
     def effort(self) -> list[FloatArray]:
