@@ -102,6 +102,16 @@ class ShapedCommandPolicy:
     shape : {"motion", "command"}
         Shape the motion the source drives make from their raw references
         (default) or the raw references themselves (see the module docstring).
+    within_speed : bool
+        At each episode's start, predict the whole shaped command of the
+        move (the raw references are rectangular pulses of the observed
+        distances at the top speeds) and scale each driven input's routes
+        down where it would exceed its drive's top speed or change faster
+        than its acceleration limit allows. Meant for compensating routes: a
+        sequence that sums to zero still does after scaling, so the input
+        still returns (a route that carries the move itself would fall short
+        of its target). Without this (default) such a command is clipped,
+        and the clipped part of its motion is lost.
 
     Notes
     -----
@@ -118,6 +128,7 @@ class ShapedCommandPolicy:
         name: str,
         shapers: Any = None,
         shape: str = "motion",
+        within_speed: bool = False,
     ) -> None:
         u = _unwrapped(env)
         if shape not in ("motion", "command"):
@@ -163,11 +174,86 @@ class ShapedCommandPolicy:
         self._replicas: dict[int, dict[int, Any]] = {}
         self._physics_dt = float(u.physics_dt)
         self._n_substeps = int(u.n_substeps)
+        self.within_speed = bool(within_speed)
+        self._scales: dict[int, list[float]] = {}
+        self._error_index: list[int] = []
+        self._source_speeds: dict[int, float] = {}
+        self._driven_dv: list[float] = []
+        if self.within_speed:
+            missing = [n for n in self.input_names if f"{n}.error" not in names]
+            if missing:
+                raise ValueError(
+                    f"within_speed needs each input's distance to go (<input>.error) in the "
+                    f"observation; this env has none for {missing}"
+                )
+            self._error_index = [names.index(f"{n}.error") for n in self.input_names]
+            self._source_speeds = {i: float(speeds[self.input_names[i]]) for i in sources}
+            specs = u.drive_specs
+            self._driven_dv = [
+                math.inf if specs[a].ideal else float(specs[a].max_acceleration) * self.control_dt
+                for a in self.actuated
+            ]
 
     def reset(self) -> None:
         """Forget every env's reference history."""
         self._history.clear()
         self._replicas.clear()
+        self._scales.clear()
+
+    def move_scales(self, observation: Any) -> list[float]:
+        """Each driven input's route scale for the move starting at ``observation`` (``<= 1``).
+
+        The raw reference of every source is the rectangular pulse of its
+        observed distance (``<input>.error``) at its top speed; in ``"motion"``
+        mode shaped through a replica of its drive, as :meth:`predict` does
+        step by step. A scale is 1 where the command stays within the driven
+        drive's top speed and its steps within what its acceleration limit
+        allows in one control step.
+        """
+        from crane_envs.envs.base import PulseReference
+
+        if not self.within_speed:
+            raise ValueError(f"policy {self.name!r} was built without within_speed=True")
+        values = np.asarray(observation, dtype=float).tolist()
+        dt = self.control_dt
+        pulses = {
+            i: PulseReference(values[self._error_index[i]], self._source_speeds[i], dt)
+            for i in self._sources
+        }
+        duration = max((p.duration for p in pulses.values()), default=0.0)
+        n_steps = math.ceil(duration / dt + 1e-9) + self._depth + 2
+        replicas = {i: copy.copy(d) for i, d in self._prototypes.items()}
+        signal = {i: [0.0] * n_steps for i in self._sources}
+        for k in range(n_steps):
+            for i, pulse in pulses.items():
+                ref = pulse.mean_velocity(k * dt, (k + 1) * dt)
+                drive = replicas.get(i)
+                if drive is not None:
+                    x0 = drive.position
+                    drive.set_command(ref)
+                    drive.profile(self._n_substeps, self._physics_dt)
+                    ref = (drive.position - x0) / dt
+                signal[i][k] = ref
+        scales = []
+        for routes, speed, dv in zip(self._routes, self._speed_list, self._driven_dv, strict=True):
+            peak, jump, last = 0.0, 0.0, 0.0
+            for k in range(n_steps):
+                total = 0.0
+                for route in routes:
+                    src = signal.get(route.source)
+                    if src is None:
+                        continue
+                    for delay, weight in route.taps:
+                        if k >= delay:
+                            total += weight * src[k - delay]
+                peak = max(peak, abs(total))
+                jump = max(jump, abs(total - last))
+                last = total
+            scale = 1.0 if peak <= speed else speed / peak
+            if jump > dv:
+                scale = min(scale, dv / jump)
+            scales.append(scale)
+        return scales
 
     def _samples(self, env_index: int, refs: list[float], restart: bool) -> None:
         """Turn raw references into the shaped signal (drive motion) in place."""
@@ -210,16 +296,21 @@ class ShapedCommandPolicy:
                     f"policy {self.name!r} got step {k} after step {last}; call predict once "
                     "per step, in order, or pass episode_start"
                 )
+        if self.within_speed and start:
+            self._scales[env_index] = self.move_scales(obs)
         self._samples(env_index, refs, start)
         ring[k % depth] = refs
         self._history[env_index] = (k, ring)
+        scales = self._scales.get(env_index) if self.within_speed else None
         cmd = []
-        for routes, speed in zip(self._routes, self._speed_list, strict=True):
+        for j, (routes, speed) in enumerate(zip(self._routes, self._speed_list, strict=True)):
             total = 0.0
             for route in routes:
                 src = route.source
                 for delay, weight in route.taps:
                     total += weight * ring[(k - delay) % depth][src]
+            if scales is not None:
+                total *= scales[j]
             c = total / speed
             cmd.append(1.0 if c > 1.0 else (-1.0 if c < -1.0 else c))
         return cmd
@@ -528,7 +619,11 @@ def robust_slew_policy(
     on the jib's exact kinematics, centripetal acceleration included, for the
     nominal swing frequency ``±band``, the base's top speed and acceleration
     and the slew drive's limits; it is applied to the base's motion along
-    the jib's tangent (the base must travel perpendicular to the jib).
+    the jib's tangent (the base must travel perpendicular to the jib). The
+    design holds for base moves longer than its sequence; on a shorter one
+    the slew's command would exceed its top speed, so that move's slew is
+    scaled down to it (``within_speed``): the jib still returns to its
+    angle, and compensates less.
 
     Parameters
     ----------
@@ -576,7 +671,9 @@ def robust_slew_policy(
         if abs(factor) > 1e-12:
             seq = design.shaper
             routes[source] = Shaper(seq.amplitudes * factor, seq.times)
-    return ShapedCommandPolicy(env, {"slew": routes}, "robust_slew", shapers=design, shape=shape)
+    return ShapedCommandPolicy(
+        env, {"slew": routes}, "robust_slew", shapers=design, shape=shape, within_speed=True
+    )
 
 
 def _by_name(name: str) -> Any:

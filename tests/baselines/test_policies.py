@@ -264,3 +264,39 @@ def test_the_harness_runs_on_the_hoisting_crane():
         print(f"hoisting 0.2-0.4 m during the move: {name} leaves {100 * ratio:.1f} % of unshaped")
         assert ratio < 0.5
     assert np.all(result.select(policy="zv").values("final_position_error") < 1e-3)
+
+
+@pytest.mark.parametrize("ideal", [False, True])
+def test_robust_slew_scales_a_short_move_to_the_slew_drive_and_the_jib_returns(ideal):
+    env = gym.make(TOWER, actuated=("slew",), ideal_drive=ideal)
+    policy = P.robust_slew_policy(env)
+    u = env.unwrapped
+    names = list(u.observation_names)
+    top = u.max_speeds["slew"]
+    dv = math.inf if ideal else u.drive_specs["slew"].max_acceleration * u.control_dt
+    for seed, short in ((3, True), (0, False)):  # a 0.59 m and a 1.14 m base move
+        obs, _ = env.reset(seed=seed)
+        (scale,) = policy.move_scales(obs)
+        assert (scale < 1.0) == short
+        commands = []
+        while True:
+            action, _ = policy.predict(obs)
+            commands.append(float(action[0]) * top)
+            obs, _, terminated, truncated, info = env.step(action)
+            if terminated or truncated:
+                break
+        c = np.array(commands)
+        assert np.max(np.abs(c)) <= top * (1.0 + 1e-6)  # never at the clip
+        assert np.max(np.abs(np.diff(c, prepend=0.0))) <= dv * (1.0 + 1e-6) + 1e-9
+        assert abs(obs[names.index("slew.error")]) < 1e-9  # the jib is back at its angle
+        assert info["episode_metrics"]["move_completed"]
+    # where the command stays within the drive, the scaled policy is the unscaled one
+    plain = P.ShapedCommandPolicy(
+        env, {"slew": {"base_y": policy.shapers.shaper}}, "plain", shape="motion"
+    )
+    obs, _ = env.reset(seed=0)
+    for _ in range(400):
+        a, _ = policy.predict(obs)
+        b, _ = plain.predict(obs)
+        np.testing.assert_array_equal(a, b)
+        obs, *_ = env.step(a)
