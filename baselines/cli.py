@@ -302,7 +302,7 @@ def _main(argv: Sequence[str] | None) -> int:
         prog="crane-shaping",
         description="Input shaping for cranes: the comparison of the baseline policies.",
     )
-    sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     compare = sub.add_parser(
         "compare",
         help="run the comparison of the shaped-command policies (residual swing)",
@@ -310,6 +310,9 @@ def _main(argv: Sequence[str] | None) -> int:
     )
     _add_compare_arguments(compare)
     args = parser.parse_args(argv)
+    if args.command is None:  # no command: say what there is
+        parser.print_help()
+        return 0
     return _run_compare(args, compare)
 
 

@@ -43,6 +43,7 @@ module imports neither gymnasium nor crane_envs.
 from __future__ import annotations
 
 import copy
+import inspect
 import math
 from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
@@ -734,4 +735,19 @@ def make_policy(name: str, env: Any, **kwargs: Any) -> ShapedCommandPolicy:
     """
     if name not in POLICIES:
         raise ValueError(f"unknown policy {name!r}; known policies: {sorted(POLICIES)}")
-    return POLICIES[name](env, **kwargs)
+    build = POLICIES[name]
+    params = inspect.signature(build).parameters
+    missing = [
+        p
+        for p, spec in list(params.items())[1:]
+        if spec.default is inspect.Parameter.empty
+        and spec.kind in (spec.POSITIONAL_OR_KEYWORD, spec.KEYWORD_ONLY)
+        and p not in kwargs
+    ]
+    if missing:
+        example = {"primary": ("base_x", "base_y"), "secondary": "slew"}
+        shown = ", ".join(f"{p}={example.get(p, '...')!r}" for p in missing)
+        raise ValueError(
+            f"policy {name!r} needs {', '.join(missing)}: make_policy({name!r}, env, {shown})"
+        )
+    return build(env, **kwargs)

@@ -482,7 +482,7 @@ def residual_vibration(shaper: Shaper, omega: ArrayLike, zeta: float = 0.0) -> F
 
 
 def residual_vibration(shaper: Shaper, omega: ArrayLike, zeta: float = 0.0) -> float | FloatArray:
-    r"""Percentage residual vibration of a shaper, exact with damping.
+    r"""Residual vibration of a shaper as a fraction of the unshaped one's, exact with damping.
 
     The fraction of the vibration that a single unit impulse at :math:`t = 0`
     would leave in a mode of natural frequency ``omega`` and damping ratio
@@ -540,7 +540,7 @@ class SensitivityCurve:
     omega : ndarray
         Actual natural frequency in rad/s.
     vibration : ndarray
-        Percentage residual vibration :math:`V` (a fraction; 1 = unshaped).
+        Residual vibration :math:`V`, a fraction (1 = unshaped, 0.05 = 5 %).
     zeta : float
         Damping ratio used.
     """

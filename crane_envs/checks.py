@@ -388,7 +388,12 @@ def set_checked(config: object, values: Mapping[str, object]) -> None:
 
 
 def _converted(value: Any, name: str, allowed: str, ok: Callable[[float], bool]) -> float:
-    """Return ``float(value)`` if finite and ``ok(value)`` holds, else raise naming ``name``."""
+    """Return ``float(value)`` for a finite real number where ``ok`` holds, else raise naming it.
+
+    Strings and bools are refused, as the envs refuse them (``"3"`` is not a number).
+    """
+    if not _is_real(value):
+        raise ValueError(f"{name} must be {allowed}, got {value!r}")
     try:
         v = float(value)
     except (TypeError, ValueError, OverflowError):

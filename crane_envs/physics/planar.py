@@ -732,7 +732,9 @@ class PlanarCraneBatch(CraneBatch[PlanarCraneConfig]):
         )
         angles, rates = state[:n_links], state[n_links:]
         if any(abs(a) >= 0.5 * math.pi for a in angles):
-            raise ValueError(f"swing angles must lie within (-90, 90) degrees, got {angles!r}")
+            raise ValueError(
+                f"swing angles must lie within (-pi/2, pi/2) rad (+-90 deg), got {angles!r} rad"
+            )
         if any(abs(w) > MAX_RATE for w in rates):
             raise ValueError(f"swing rates must lie within ±{MAX_RATE:g} rad/s, got {rates!r}")
         starts = {"bridge": suspension_x, "trolley": 0.0 if cfg.two_drives else suspension_x}

@@ -300,3 +300,11 @@ def test_robust_slew_scales_a_short_move_to_the_slew_drive_and_the_jib_returns(i
         b, _ = plain.predict(obs)
         np.testing.assert_array_equal(a, b)
         obs, *_ = env.step(a)
+
+
+def test_make_policy_names_the_arguments_a_policy_needs():
+    env = gym.make(TOWER, actuated=("slew",))
+    with pytest.raises(ValueError, match=r"needs primary, secondary: make_policy\('mi_zv', env"):
+        P.make_policy("mi_zv", env)
+    policy = P.make_policy("mi_zv", env, primary=("base_x", "base_y"), secondary="slew")
+    assert policy.actuated == ("slew",)

@@ -692,3 +692,10 @@ def test_docstring_examples_run():
     for module in (shapers, multi_input, reference_commands):
         result = doctest.testmod(module)
         assert result.attempted > 0 and result.failed == 0, module.__name__
+
+
+@pytest.mark.parametrize("omega", ["3", b"3", True, np.bool_(True), None, [3.0]])
+def test_a_frequency_must_be_a_real_number_not_a_string_or_a_bool(omega):
+    with pytest.raises(ValueError, match="omega must be a finite number > 0"):
+        shapers.zv(omega, 0.0)
+    assert shapers.zv(np.float32(3.0), 0.0).times[-1] == pytest.approx(math.pi / 3.0)

@@ -388,3 +388,9 @@ def test_json_round_trip(reduced, tmp_path):
     result = ev.read_json(reduced[0] / "results.json")
     ev.write_json(result, tmp_path / "again.json")
     assert (tmp_path / "again.json").read_bytes() == (reduced[0] / "results.json").read_bytes()
+
+
+def test_the_command_alone_prints_its_help(capsys):
+    assert main([]) == 0
+    out = capsys.readouterr().out
+    assert "usage: crane-shaping" in out and "compare" in out
