@@ -628,18 +628,44 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(
         prog="python -m agents.train", description="Train a learned shaper with SB3."
     )
-    parser.add_argument("--algo", required=True, choices=["ppo", "sac", "td3"])
+    parser.add_argument(
+        "--algo",
+        required=True,
+        choices=["ppo", "sac", "td3"],
+        help="stable-baselines3 algorithm; its settings come from agents/hyperparams/<algo>.yml",
+    )
     parser.add_argument("--env", required=True, help="env id, e.g. crane_envs/PlanarCrane-v0")
-    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument(
+        "--seed", type=int, default=0, help="seed of the agent and the envs (default 0)"
+    )
     add_pairs_option(parser, "--env-kwargs", "env arguments (values parsed as YAML)")
     add_pairs_option(parser, "--hyperparams", "override config keys (values parsed as YAML)")
-    parser.add_argument("--timesteps", type=int, default=None, help="total env steps")
-    parser.add_argument("--out", default=None, help="run folder")
+    parser.add_argument(
+        "--timesteps",
+        type=int,
+        default=None,
+        help="total env steps (default: the config's n_timesteps)",
+    )
+    parser.add_argument(
+        "--out", default=None, help="run folder (default runs/<algo>-<env>-s<seed>)"
+    )
     parser.add_argument("--resume", default=None, help="checkpoint .zip to continue from")
     parser.add_argument("--threads", type=int, default=1, help="torch threads (default 1)")
-    parser.add_argument("--eval-freq", type=int, default=10_000, help="env steps between evals")
-    parser.add_argument("--eval-episodes", type=int, default=3)
-    parser.add_argument("--checkpoint-freq", type=int, default=10_000, help="env steps")
+    parser.add_argument(
+        "--eval-freq", type=int, default=10_000, help="env steps between evals (default 10000)"
+    )
+    parser.add_argument(
+        "--eval-episodes",
+        type=int,
+        default=3,
+        help="episodes per evaluation (default 3)",
+    )
+    parser.add_argument(
+        "--checkpoint-freq",
+        type=int,
+        default=10_000,
+        help="env steps between checkpoints (default 10000)",
+    )
     parser.add_argument("--no-progress", action="store_true", help="hide the progress bar")
     args = parser.parse_args(argv)
     try:

@@ -52,8 +52,9 @@ responses of a system).
 
 The plots need matplotlib (the ``plot`` extra); without it they are skipped
 with a message and the claims are still checked and written. The command
-prints its run time; it exits with status 1 if a claim of the issue's
-acceptance list does not hold.
+prints its run time; it exits with status 1 if an acceptance claim (one
+the suite must reproduce; the other rows are the paper's statements under
+test) does not hold.
 """
 
 from __future__ import annotations

@@ -38,7 +38,8 @@ class Claim:
     value : float
         The main measured number (the one the criterion tests).
     acceptance : bool
-        Whether the claim is on the acceptance list of the issue.
+        Whether the claim is one the suite must reproduce (an acceptance
+        claim) rather than a statement of the paper under test.
     """
 
     key: str

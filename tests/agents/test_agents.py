@@ -224,3 +224,20 @@ def test_retraining_with_the_same_command_and_seed_is_exact(tmp_path):
     other = T.train("ppo", PLANAR, 4, timesteps=512, hyperparams=SMALL, out=tmp_path / "c", **quiet)
     changed = T.load_agent(other.run_dir).model.policy.state_dict()
     assert any(not changed[k].equal(params[0][k]) for k in changed)
+
+
+def test_the_training_command_documents_every_option_and_its_default(capsys):
+    from agents.train import main
+
+    with pytest.raises(SystemExit) as done:
+        main(["--help"])
+    assert done.value.code == 0
+    out = " ".join(capsys.readouterr().out.split())
+    for text in (
+        "agents/hyperparams/<algo>.yml",
+        "seed of the agent and the envs (default 0)",
+        "(default: the config's n_timesteps)",
+        "episodes per evaluation (default 3)",
+        "run folder (default runs/<algo>-<env>-s<seed>)",
+    ):
+        assert text in out
