@@ -315,13 +315,7 @@ def frequency_scenarios(
     options : mapping, optional
         Reset options.
     """
-    in_range = "frequency errors must be finite and > -1"
-    _check_each(errors, lambda e: math.isfinite(e) and e > -1.0, in_range)
-    l0 = nominal_plant(env_id, env_kwargs)["cable_length"]
-    plants = [
-        (f"frequency {_percent(e)}", {"cable_length": l0 / (1.0 + e) ** 2}, float(e))
-        for e in errors
-    ]
+    plants = _frequency_plants(env_id, errors, env_kwargs, widen=False)
     return _plant_scenarios(env_id, seeds, "frequency", plants, env_kwargs, options)
 
 
@@ -541,17 +535,43 @@ def wind_scenarios(
     return _plant_scenarios(env_id, seeds, "wind", plants, env_kwargs, options)
 
 
-def _cable_plant(env_id: str, env_kwargs: Mapping[str, Any] | None, length: float) -> dict:
-    """Plant arguments of a cable of ``length`` (m), the hoist's range widened to hold it."""
-    plant: dict[str, Any] = {"cable_length": length}
+def _hoist_range(env_id: str, env_kwargs: Mapping[str, Any] | None) -> tuple[float, float]:
+    """Return the nominal env's hoist range ``cable_length_limits`` (m)."""
     env = make_env(env_id, **dict(env_kwargs or {}))
     try:
         lo, hi = env.unwrapped.config.cable_length_limits
     finally:
         env.close()
+    return float(lo), float(hi)
+
+
+def _cable_plant(length: float, hoist_range: tuple[float, float]) -> dict[str, Any]:
+    """Plant arguments of a cable of ``length`` (m), ``hoist_range`` widened to hold it."""
+    plant: dict[str, Any] = {"cable_length": length}
+    lo, hi = hoist_range
     if not lo <= length <= hi:
         plant["cable_length_limits"] = (min(lo, 0.9 * length), max(hi, 1.1 * length))
     return plant
+
+
+def _frequency_plants(
+    env_id: str,
+    errors: Sequence[float],
+    env_kwargs: Mapping[str, Any] | None,
+    widen: bool,
+) -> list[tuple[str, dict[str, Any], float]]:
+    """``(label, plant, error)`` per frequency error, by the cable length ``l0 / (1 + e)^2``.
+
+    With ``widen`` the hoist's range is widened to hold cables outside it.
+    """
+    in_range = "frequency errors must be finite and > -1"
+    _check_each(errors, lambda e: math.isfinite(e) and e > -1.0, in_range)
+    l0 = nominal_plant(env_id, env_kwargs)["cable_length"]
+    limits = _hoist_range(env_id, env_kwargs) if widen else (0.0, math.inf)
+    return [
+        (f"frequency {_percent(e)}", _cable_plant(l0 / (1.0 + e) ** 2, limits), float(e))
+        for e in errors
+    ]
 
 
 def wide_scenarios(
@@ -567,13 +587,7 @@ def wide_scenarios(
     As :func:`frequency_scenarios`; a cable outside the env's hoist range
     (the tower's 2.5 m, reached at -30 %) widens the range to hold it.
     """
-    in_range = "frequency errors must be finite and > -1"
-    _check_each(errors, lambda e: math.isfinite(e) and e > -1.0, in_range)
-    l0 = nominal_plant(env_id, env_kwargs)["cable_length"]
-    plants = [
-        (f"frequency {_percent(e)}", _cable_plant(env_id, env_kwargs, l0 / (1.0 + e) ** 2), e)
-        for e in errors
-    ]
+    plants = _frequency_plants(env_id, errors, env_kwargs, widen=True)
     return _plant_scenarios(env_id, seeds, "wide", plants, env_kwargs, options)
 
 
@@ -653,18 +667,17 @@ def campaign_scenarios(
         raise ValueError(f"draws must be >= 1, got {draws!r}")
     unit = qmc.LatinHypercube(d=len(CAMPAIGN_RANGES), seed=design_seed).random(int(draws))
     nominal = nominal_plant(env_id, env_kwargs)
+    hoist_range = _hoist_range(env_id, env_kwargs)
+    (e_lo, e_hi), (m_lo, m_hi), (z_lo, z_hi), (w_lo, w_hi), (n_lo, n_hi) = CAMPAIGN_RANGES.values()
     out = []
     for i, u in enumerate(unit):
-        (e_lo, e_hi), (m_lo, m_hi), (z_lo, z_hi), (w_lo, w_hi), (n_lo, n_hi) = (
-            CAMPAIGN_RANGES.values()
-        )
         e = e_lo + (e_hi - e_lo) * u[0]
         mass = m_lo * (m_hi / m_lo) ** u[1]
         zeta = z_lo + (z_hi - z_lo) * u[2]
         wind = w_lo + (w_hi - w_lo) * u[3]
         noise = n_lo + (n_hi - n_lo) * u[4]
         plant = {
-            **_cable_plant(env_id, env_kwargs, nominal["cable_length"] / (1.0 + e) ** 2),
+            **_cable_plant(nominal["cable_length"] / (1.0 + e) ** 2, hoist_range),
             "payload_mass": nominal["payload_mass"] * mass,
             "damping_ratio": zeta,
             **_wind_plant(env_id, wind),
