@@ -229,12 +229,7 @@ class ShapedCommandPolicy:
             for i, pulse in pulses.items():
                 ref = pulse.mean_velocity(k * dt, (k + 1) * dt)
                 drive = replicas.get(i)
-                if drive is not None:
-                    x0 = drive.position
-                    drive.set_command(ref)
-                    drive.profile(self._n_substeps, self._physics_dt)
-                    ref = (drive.position - x0) / dt
-                signal[i][k] = ref
+                signal[i][k] = ref if drive is None else self._motion(drive, ref)
         scales = []
         for routes, speed, dv in zip(self._routes, self._speed_list, self._driven_dv, strict=True):
             peak, jump, last = 0.0, 0.0, 0.0
@@ -263,10 +258,14 @@ class ShapedCommandPolicy:
         if restart or env_index not in self._replicas:
             self._replicas[env_index] = {i: copy.copy(d) for i, d in self._prototypes.items()}
         for i, drive in self._replicas[env_index].items():
-            x0 = drive.position
-            drive.set_command(refs[i])
-            drive.profile(self._n_substeps, self._physics_dt)
-            refs[i] = (drive.position - x0) / self.control_dt
+            refs[i] = self._motion(drive, refs[i])
+
+    def _motion(self, drive: Any, ref: float) -> float:
+        """Step a source drive's replica one control step on ``ref``; return its mean velocity."""
+        x0 = drive.position
+        drive.set_command(ref)
+        drive.profile(self._n_substeps, self._physics_dt)
+        return (drive.position - x0) / self.control_dt
 
     def _command(self, env_index: int, obs: NDArray[Any], restart: bool) -> list[float]:
         """Return the normalized command of every driven input for one env's observation.
