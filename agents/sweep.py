@@ -1042,8 +1042,12 @@ def sweep(
                 param_space=_param_space(spec),
                 tune_config=tune.TuneConfig(
                     num_samples=spec.num_samples,
-                    max_concurrent_trials=spec.max_concurrent_trials,
-                    search_alg=BasicVariantGenerator(random_state=spec.search_seed),
+                    # the generator limits the trials itself: Tune ignores max_concurrent_trials
+                    # beside a SearchGenerator (it wraps only a Searcher)
+                    search_alg=BasicVariantGenerator(
+                        random_state=spec.search_seed,
+                        max_concurrent=spec.max_concurrent_trials or 0,
+                    ),
                     trial_dirname_creator=_trial_dirname,
                     reuse_actors=True,  # a worker's imports (torch, SB3) serve its next trials
                 ),

@@ -279,11 +279,20 @@ def test_a_killed_worker_is_retried_from_its_checkpoint(sweep_cluster, tmp_path)
 
 
 class InterruptAfterFirstTrial(_Callback):  # type: ignore[misc, valid-type]
-    """Press Ctrl+C (SIGINT to this process) when a trial ends while others remain."""
+    """Press Ctrl+C (SIGINT to this process) when the first trial of a sweep ends.
+
+    With one trial at a time the search generator creates the next trial only
+    after this one has ended, so the trial list cannot tell whether others remain:
+    the sweep of the test has two, and the first to end is interrupted.
+    """
+
+    def __init__(self) -> None:
+        self.interrupted = False
 
     def on_trial_complete(self, iteration, trials, trial, **info):
-        """Interrupt the sweep if other trials have not finished."""
-        if any(t is not trial and t.status != "TERMINATED" for t in trials):
+        """Interrupt the sweep once, at the first finished trial."""
+        if not self.interrupted:
+            self.interrupted = True
             assert threading.current_thread() is threading.main_thread()
             os.kill(os.getpid(), signal.SIGINT)  # Tune's handler stops the sweep
 
@@ -296,7 +305,8 @@ def test_an_interrupted_sweep_resumes_without_retraining_finished_trials(
     first = S.sweep(path, out=out, verbose=0, callbacks=[InterruptAfterFirstTrial()])
     assert not first.complete
     done = [r for r in first.rows if r["status"] == "finished"]
-    assert len(done) == 1 and len(first.rows) == 2
+    # the second trial is listed if the generator had created it before the interrupt
+    assert len(done) == 1 and len(first.rows) in (1, 2)
     trial_dir = Path(first.experiment_path) / done[0]["trial_id"]
     before = _states(trial_dir)
     # a new sweep may not overwrite it, nor may another sweep file resume it
