@@ -648,6 +648,22 @@ def scale_by_input_gains(
     return MultiInputShaper(out)
 
 
+def _mode_label(modal_model: ModalModelLike, m: int) -> str:
+    names = tuple(getattr(modal_model, "mode_names", ()) or ())
+    return f"{m} ({names[m]!r})" if m < len(names) else str(m)
+
+
+def _modes_both_excite(modal_model: ModalModelLike, p: int, s: int) -> str:
+    """Return the hint of a zero-gain error: the modes both inputs drive, as ``mode=``."""
+    gains = np.asarray(modal_model.input_gains, dtype=float)
+    names = tuple(getattr(modal_model, "mode_names", ()) or ())
+    both = [m for m in range(gains.shape[0]) if gains[m, p] != 0.0 and gains[m, s] != 0.0]
+    if not both:
+        return "; no mode is driven by both inputs"
+    choices = ", ".join(f"mode={names[m]!r}" if m < len(names) else f"mode={m}" for m in both)
+    return f"; both inputs drive {choices}: pass it"
+
+
 def _primary_secondary(
     modal_model: ModalModelLike, primary: str | int, secondary: str | int, mode: int | str
 ) -> tuple[int, int, int, float, float]:
@@ -659,10 +675,13 @@ def _primary_secondary(
     m = mode_index(modal_model, mode)
     row = np.asarray(modal_model.input_gains, dtype=float)[m]
     b_p, b_s = float(row[p]), float(row[s])
-    if b_p == 0.0:
-        raise ValueError(f"the primary input has zero gain on mode {m}: nothing to compensate")
-    if b_s == 0.0:
-        raise ValueError(f"the secondary input has zero gain on mode {m}: it cannot compensate")
+    if b_p == 0.0 or b_s == 0.0:
+        which, why = ("primary", "nothing to compensate") if b_p == 0.0 else (
+            "secondary", "it cannot compensate")  # fmt: skip
+        raise ValueError(
+            f"the {which} input has zero gain on mode {_mode_label(modal_model, m)}: {why}"
+            + _modes_both_excite(modal_model, p, s)
+        )
     return p, s, m, b_p, b_s
 
 

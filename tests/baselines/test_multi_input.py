@@ -441,3 +441,19 @@ def test_baselines_imports_no_pymunk_torch_or_matplotlib():
         [sys.executable, "-c", code], capture_output=True, text=True, check=True
     ).stdout.strip()
     assert out == ""
+
+
+def test_a_zero_gain_error_names_the_modes_both_inputs_drive():
+    # mode 0 is driven by input "a" alone, mode 1 by both: the error for mode 0 points to mode 1
+    model = ModalModel(
+        [1.0, 2.0],
+        [0.0, 0.0],
+        [[0.0, 1.0, 0.0], [2.0, 1.0, 0.0]],
+        input_names=("a", "b", "c"),
+        mode_names=("first", "second"),
+    )
+    with pytest.raises(ValueError, match=r"mode 0 \('first'\).*both inputs drive mode='second'"):
+        mi_zv(model, "a", "b")
+    assert mi_zv(model, "a", "b", mode="second").n_inputs == 3
+    with pytest.raises(ValueError, match="no mode is driven by both inputs"):
+        mi_zv(model, "a", "c", mode=1)
