@@ -1,7 +1,7 @@
 r"""Multi-input shapers (Vaughan & Singhose): MI-ZV, MI-ZVD, B-matrix scaling and a general solver.
 
 A system with :math:`k` actuators and :math:`p` modes in the block-diagonal
-form of the seed paper (eq. 12, :class:`crane_envs.modal.ModalModel`),
+form of the paper (eq. 12, :class:`crane_envs.modal.ModalModel`),
 
 .. math::
 
@@ -27,12 +27,12 @@ travel reference; the primary input's amplitudes are dimensionless.
 sequence sums to one, so the reference's rigid-body motion on the primary
 axis is unchanged, while each secondary sequence sums to the rigid-body
 displacement asked of it (zero for MI-ZV and MI-ZVD: the secondary returns to
-where it started). On the seed's rotational model this is exactly its
+where it started). On the paper's rotational model this is exactly its
 eqs. 8-9 ("multiply by the inverse of the sum of all impulses"), because the
 secondary sums to zero there; unlike a sum over inputs of different units it
 stays meaningful when the units differ. :func:`scale_by_input_gains` also
 offers the *modal* reading (the combined sequence's DC effect on the mode
-equals that of a unit primary impulse), which coincides with the seed's rule
+equals that of a unit primary impulse), which coincides with the paper's rule
 for inputs that act identically (Fig. 5).
 
 The package imports no gymnasium: the functions accept any object with the
@@ -443,7 +443,7 @@ class MultiInputVector:
 
     @property
     def label(self) -> str:
-        """Label ``"kAi"`` as in the seed (e.g. ``"2A1"``)."""
+        """Label ``"kAi"`` as in the paper (e.g. ``"2A1"``)."""
         return f"{self.input_number}A{self.place}"
 
     @property
@@ -454,7 +454,7 @@ class MultiInputVector:
 
 @dataclass(frozen=True)
 class MultiInputVectorDiagram(ResultantDiagram):
-    """Vectors of every input's impulses for one mode, and their resultant (seed Sec. III).
+    """Vectors of every input's impulses for one mode, and their resultant (the paper's Sec. III).
 
     Attributes
     ----------
@@ -486,13 +486,13 @@ def multi_input_vector_diagram(
     omega: float | None = None,
     normalize: bool = True,
 ) -> MultiInputVectorDiagram:
-    r"""Multi-input vector diagram of one mode (seed Sec. III, Fig. 4).
+    r"""Multi-input vector diagram of one mode (the paper's Sec. III, Fig. 4).
 
     Each nonzero impulse :math:`A_{k,i}` becomes a vector of signed length
     :math:`b^l_k A_{k,i} e^{-\zeta\omega(t_n - t_{k,i})}` at angle
     :math:`\omega_d t_{k,i}`, labelled by input :math:`k` and place :math:`i`.
     With ``normalize`` the lengths are divided by the net modal forcing
-    :math:`|\sum_{k,i} b^l_k A_{k,i}|`, so that the seed's MI-ZV reads
+    :math:`|\sum_{k,i} b^l_k A_{k,i}|`, so that the paper's MI-ZV reads
     :math:`{}_1A_1 = 1, {}_2A_1 = -0.5, {}_2A_2 = 0.5`.
 
     Parameters
@@ -553,7 +553,7 @@ def scale_by_input_gains(
 
     A multi-input vector diagram is drawn as if every input excited the mode
     equally. Each sequence :math:`s_k` is therefore divided by its input's
-    gain :math:`b^l_k` (seed eqs. 6-7), and all are multiplied by one common
+    gain :math:`b^l_k` (the paper's eqs. 6-7), and all are multiplied by one common
     factor :math:`c` that restores a DC gain of one (eqs. 8-9):
 
     .. math::
@@ -566,7 +566,7 @@ def scale_by_input_gains(
 
     With ``"primary"`` the primary sequence sums to one; with ``"modal"`` the
     combined sequence :math:`\sum_k b^l_k\tilde s_k` has the DC effect of a
-    unit primary impulse. For two inputs this is the seed's eq. 10: the
+    unit primary impulse. For two inputs this is the paper's eq. 10: the
     secondary sequence is multiplied by :math:`b^l_p / b^l_s` relative to the
     primary. Gains of opposite sign and different units are handled alike.
 
@@ -597,7 +597,7 @@ def scale_by_input_gains(
 
     Examples
     --------
-    The seed's rotational model (eqs. 4-9) with k/m = 4, L = 2:
+    The paper's rotational model (eqs. 4-9) with k/m = 4, L = 2:
 
     >>> from types import SimpleNamespace
     >>> import numpy as np
@@ -691,7 +691,7 @@ def mi_zv(
     secondary: str | int,
     mode: int | str = 0,
 ) -> MultiInputShaper:
-    r"""MI-ZV shaper: the primary input unshaped, the secondary compensates (seed Sec. IV-A).
+    r"""MI-ZV shaper: the primary input unshaped, the secondary compensates (the paper's Sec. IV-A).
 
     The vector diagram of Fig. 4 (a unit primary impulse at 0; secondary
     impulses :math:`\mp\frac{K}{1+K}` at :math:`0` and :math:`T_d/2`, whose
@@ -705,7 +705,7 @@ def mi_zv(
         \begin{bmatrix} -1 & 1 \\ 0 & \frac{T_d}{2}\end{bmatrix},
 
     so that :math:`b^l_p x_p + b^l_s x_s = b^l_p\,\mathrm{ZV}(\omega_l,
-    \zeta_l)`. Undamped on the seed's model (:math:`b = [k/m, -kL/m]`) this is
+    \zeta_l)`. Undamped on the paper's model (:math:`b = [k/m, -kL/m]`) this is
     eq. 9: :math:`\theta: [0.5/L, -0.5/L]` at :math:`[0, \pi/\sqrt{k/m}]`.
 
     Parameters
@@ -745,7 +745,7 @@ def mi_zvd(
     secondary: str | int,
     mode: int | str = 0,
 ) -> MultiInputShaper:
-    r"""MI-ZVD shaper: a ZV-limited primary made robust by the secondary (seed Sec. V, Fig. 13).
+    r"""MI-ZVD shaper: a ZV-limited primary made robust by the secondary (Sec. V, Fig. 13).
 
     The primary input is limited to the ZV command; the secondary adds what
     turns the combined effect on the mode into the ZVD command:
@@ -1076,9 +1076,9 @@ def solve_multi_input(
     max_duration: float | None = None,
     tol: float = 1e-9,
 ) -> MultiInputSolution:
-    r"""Minimum-duration multi-input shaper for k inputs and p modes (seed Sec. IV-B, V).
+    r"""Minimum-duration multi-input shaper for k inputs and p modes (the paper's Sec. IV-B, V).
 
-    The seed's generalized algorithm (solve the vibration constraints of every
+    The paper's generalized algorithm (solve the vibration constraints of every
     mode at once, scale by the B matrix, meet the rigid-body constraints) as
     one constrained optimization, free of the restrictions it criticises in
     earlier methods: each input has its own number of impulses at free,

@@ -15,7 +15,7 @@ where :math:`r_s` is the raw reference of source input :math:`s` and
 :math:`d` (in :math:`d`'s units per unit of :math:`s`), with off-grid impulses
 split between neighbouring samples (:func:`baselines.reference_commands.sample_taps`).
 Single-input shapers route each input's reference to itself; multi-input
-shapers route the primary's reference to the secondary too (seed Sec. IV).
+shapers route the primary's reference to the secondary too (the paper's Sec. IV).
 A driven input with no route follows its own raw reference.
 
 What is shaped (``shape``):
@@ -495,7 +495,7 @@ def mi_zv_policy(
     *,
     shape: str = "motion",
 ) -> ShapedCommandPolicy:
-    """MI-ZV: the primary input unshaped, the secondary cancels its vibration (seed Sec. IV).
+    """MI-ZV: the primary input unshaped, the secondary cancels its vibration (the paper's Sec. IV).
 
     The secondary's command is the primary's raw reference convolved with the
     secondary sequence of :func:`baselines.multi_input.mi_zv` (scaled by the
@@ -528,7 +528,7 @@ def mi_zvd_policy(
     *,
     shape: str = "motion",
 ) -> ShapedCommandPolicy:
-    """MI-ZVD: the primary limited to a ZV command, the secondary makes the sum ZVD (seed Sec. V).
+    """MI-ZVD: the primary limited to a ZV command, the secondary makes the sum ZVD (Sec. V).
 
     Both the primary and the secondary must be actuated.
     """

@@ -277,7 +277,7 @@ def step_command(
 ) -> SampledCommand:
     """Step of ``amplitude`` at ``t_step`` s, sampled over ``[0, t_final)``.
 
-    The reference of the seed's Fig. 1 (a step convolved with a ZV shaper).
+    The reference of the paper's Fig. 1 (a step convolved with a ZV shaper).
 
     Parameters
     ----------
@@ -341,7 +341,7 @@ def bang_coast_bang_command(
 ) -> SampledCommand:
     """Bang-coast-bang command: ``+amplitude`` for ``t_bang``, zero, then ``-amplitude``.
 
-    The acceleration of a trapezoidal velocity profile (seed Fig. 7 drives
+    The acceleration of a trapezoidal velocity profile (the paper's Fig. 7 drives
     the two-mass model with one).
 
     Parameters

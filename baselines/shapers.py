@@ -755,7 +755,7 @@ class VectorDiagram(ResultantDiagram):
 
     Impulse :math:`i` is the vector of signed length
     :math:`A_i e^{-\zeta\omega(t_n - t_i)}` at angle :math:`\theta_i = \omega_d t_i`
-    (seed eq. 1 when undamped); a negative impulse points toward the origin.
+    (the paper's eq. 1 when undamped); a negative impulse points toward the origin.
     The resultant's length equals :func:`residual_vibration`.
 
     Attributes
@@ -1923,7 +1923,7 @@ class ShaperInfo:
     benchmark : bool, optional
         Compared by default on every crane, also where the default comparison
         is about multi-input designs (the tower crane's): ZV, which MI-ZV
-        mimics (seed Sec. III).
+        mimics (the paper's Sec. III).
 
     Raises
     ------
@@ -2029,10 +2029,10 @@ _TABLE: dict[str, ShaperInfo] = {
                    "around the design frequency (a linear program) [SSS96]", method="solved",
                    compared=False),
         ShaperInfo("mi_zv", "baselines.multi_input:mi_zv", "MI-ZV", "multi-input ZV: the "
-                   "primary input unshaped, a secondary input cancels its vibration (seed "
+                   "primary input unshaped, a secondary input cancels its vibration (the paper's "
                    "Sec. IV)", inputs="multi"),
         ShaperInfo("mi_zvd", "baselines.multi_input:mi_zvd", "MI-ZVD", "multi-input ZVD: the "
-                   "primary limited to ZV, the secondary makes the sum ZVD (seed Sec. V)",
+                   "primary limited to ZV, the secondary makes the sum ZVD (the paper's Sec. V)",
                    inputs="multi"),
         ShaperInfo("solver", "baselines.multi_input:solve_multi_input",
                    "general multi-input solver", "the shortest sequences for k inputs and p "

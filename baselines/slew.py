@@ -1,7 +1,7 @@
 r"""Robust slew compensation of a base-travel move, designed on the jib's exact kinematics.
 
 On the tower crane the base travels perpendicular to the jib, across it, and
-the jib's slew is the only other input: MI-ZV (seed Sec. IV) slews the jib so
+the jib's slew is the only other input: MI-ZV (the paper's Sec. IV) slews the jib so
 that the suspension point's tangential motion is a ZV-shaped move. That
 cancels the tangential swing at the design frequency, but slewing also
 accelerates the suspension point radially, by :math:`-r\dot\psi^2`, and the

@@ -310,7 +310,7 @@ class ModalModel:
             ) from None
 
     def state_space(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-        """Block-diagonal state-space matrices of seed eq. 12.
+        """Block-diagonal state-space matrices of the paper's eq. 12.
 
         Returns
         -------
@@ -343,7 +343,7 @@ class ModalModel:
     def to_statespace(self, output: str = ..., *, as_control: bool) -> Any: ...
 
     def to_statespace(self, output: str = "position", *, as_control: bool = False) -> Any:
-        r"""Return the block-diagonal form of seed eq. 12 as a state-space model.
+        r"""Return the block-diagonal form of the paper's eq. 12 as a state-space model.
 
         .. math::
 

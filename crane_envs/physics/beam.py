@@ -1,14 +1,14 @@
-r"""The seed paper's beam-spring-mass model (Fig. 8) on pymunk.
+r"""The beam-spring-mass model of Vaughan & Singhose's multi-input shaping paper (Fig. 8).
 
-Vaughan & Singhose use it to explain multi-input shaping (seed Sec. V): two
+Vaughan & Singhose use it to explain multi-input shaping (the paper's Sec. V): two
 inputs, a translation and a rotation, that excite one vibratory mode
 unequally. It is built from pymunk bodies and a :class:`~pymunk.DampedSpring`
 (the base and the numerical scheme shared with the two-mass model are in
 :mod:`crane_envs.physics.spring`) so that the paper's figures can be
 reproduced in the same kind of simulation as the cranes.
 
-Model (seed eqs. 2-3)
----------------------
+Model (the paper's eqs. 2-3)
+----------------------------
 A massless beam of length :math:`L` whose base translates by :math:`x_1`
 and which rotates by :math:`\theta`, both prescribed by drives
 (:mod:`crane_envs.physics.drives`); its end, at :math:`e = x_1 - L\sin\theta`,
@@ -22,10 +22,10 @@ damper :math:`c`) to a dynamic mass :math:`m` that only translates, at
     \ddot q + \frac{c}{m} \dot q + \frac{k}{m} q = -\ddot x_1
         + L\cos\theta\,\ddot\theta - L \sin\theta\,\dot\theta^2,
 
-which for small :math:`\theta` is the seed's eq. 3,
+which for small :math:`\theta` is the paper's eq. 3,
 :math:`\ddot x_3 = -\frac{k}{m} x_3 + \frac{k}{m} x_1 - \frac{k}{m} L\theta`
 (without damping): gains per unit actuator acceleration :math:`b_{x_1} = -1`,
-:math:`b_\theta = +L` (m per rad), whose ratio is the seed's eq. 10 scaling
+:math:`b_\theta = +L` (m per rad), whose ratio is the paper's eq. 10 scaling
 :math:`-1/L`. The model keeps :math:`\sin\theta`; at the
 :math:`\theta` of the paper's commands (under 0.1 rad) it differs from
 :math:`\theta` by under 0.2 %.
@@ -60,7 +60,7 @@ BEAM_INPUTS = ("x1", "theta")
 
 @dataclass(frozen=True)
 class BeamSpringMassConfig(SpringConfig):
-    r"""Physical configuration of the beam-spring-mass model (seed Fig. 8).
+    r"""Physical configuration of the beam-spring-mass model (the paper's Fig. 8).
 
     Parameters
     ----------
@@ -72,7 +72,7 @@ class BeamSpringMassConfig(SpringConfig):
         Spring stiffness :math:`k`, N/m, > 0 (default :math:`4\pi^2`: 1 Hz
         with 1 kg).
     damping : float
-        Damper coefficient :math:`c`, N s/m, >= 0 (the seed's model has none).
+        Damper coefficient :math:`c`, N s/m, >= 0 (the paper's model has none).
     rest_length : float
         Spring rest length :math:`L_0`, m, > 0.
     physics_dt : float
@@ -116,7 +116,7 @@ class BeamSpringMassConfig(SpringConfig):
         Modal coordinate: the spring deflection :math:`x_3 - e - L_0` (m).
         Gains per unit actuator acceleration: ``x1`` :math:`-1` (m per m),
         ``theta`` :math:`L\cos\theta` (m per rad); at :math:`\theta = 0` their
-        ratio is the seed's eq. 10, :math:`-1/L`.
+        ratio is the paper's eq. 10, :math:`-1/L`.
         """
         return ModalModel(
             [self.natural_frequency],

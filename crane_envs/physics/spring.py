@@ -1,7 +1,7 @@
 r"""What the paper's two spring models share: one damped spring on a line, in pymunk.
 
-The two-mass-spring-damper (:mod:`crane_envs.physics.two_mass`, seed Fig. 6)
-and the beam-spring-mass model (:mod:`crane_envs.physics.beam`, seed Fig. 8)
+The two-mass-spring-damper (:mod:`crane_envs.physics.two_mass`, the paper's Fig. 6)
+and the beam-spring-mass model (:mod:`crane_envs.physics.beam`, the paper's Fig. 8)
 are both a single :class:`~pymunk.DampedSpring` between two bodies on the
 x axis, in a fresh gravity-free :class:`~pymunk.Space`; this module holds
 their common base, :class:`SpringModel` (the space, the spring, the initial

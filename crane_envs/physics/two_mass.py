@@ -1,6 +1,6 @@
-r"""The seed paper's two-mass-spring-damper (Fig. 6) on pymunk.
+r"""The two-mass-spring-damper of Vaughan & Singhose's multi-input shaping paper (Fig. 6).
 
-Vaughan & Singhose use it to explain multi-input shaping (seed Sec. IV): two
+Vaughan & Singhose use it to explain multi-input shaping (the paper's Sec. IV): two
 inputs that excite one vibratory mode identically. It is built from pymunk
 bodies and a :class:`~pymunk.DampedSpring` (the base and the numerical scheme
 shared with the beam model are in :mod:`crane_envs.physics.spring`) so that
@@ -84,7 +84,7 @@ def force_input_spec(max_force: float) -> DriveSpec:
 
 @dataclass(frozen=True)
 class TwoMassConfig(SpringConfig):
-    """Physical configuration of the two-mass-spring-damper (seed Fig. 6).
+    """Physical configuration of the two-mass-spring-damper (the paper's Fig. 6).
 
     Parameters
     ----------
@@ -156,7 +156,7 @@ class TwoMassConfig(SpringConfig):
         return -1.0 / self.mass1, b2
 
     def modal_model(self) -> ModalModel:
-        """Return the vibratory mode in the block-diagonal form (seed eq. 12).
+        """Return the vibratory mode in the block-diagonal form (the paper's eq. 12).
 
         The modal coordinate is the spring deflection :math:`x_2 - x_1 - L_0`
         (m); the gains are per unit force (m/s^2 per N): both inputs are

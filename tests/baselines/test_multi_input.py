@@ -1,4 +1,4 @@
-"""Multi-input shapers against the seed paper's equations and independent simulations."""
+"""Multi-input shapers against the paper's equations and independent simulations."""
 
 from __future__ import annotations
 
@@ -23,7 +23,7 @@ from baselines.multi_input import (
 from baselines.shapers import Shaper, convolve, residual_vibration, zv, zvd
 from crane_envs.modal import ModalModel
 
-# The seed's simple rotational model (Fig. 8, eqs. 2-3); k/m chosen so that half a
+# The paper's simple rotational model (Fig. 8, eqs. 2-3); k/m chosen so that half a
 # period is exactly 50 samples of 0.01 s, which makes ZOH simulation of the shaped
 # commands exact.
 K_SPRING = (2 * math.pi) ** 2
@@ -48,7 +48,7 @@ def combined_reference(mis, gains, omega, zeta):
 
 
 def simulate_rotational(x1_seq, theta_seq, length=LENGTH, k=K_SPRING, m=MASS):
-    """Eq. 3 of the seed with position inputs x1 and theta, shaped position steps, ZOH."""
+    """Eq. 3 of the paper with position inputs x1 and theta, shaped position steps, ZOH."""
     n = 400
     u = np.zeros((n, 2))
     for col, seq in enumerate((x1_seq, theta_seq)):
@@ -65,7 +65,7 @@ def simulate_rotational(x1_seq, theta_seq, length=LENGTH, k=K_SPRING, m=MASS):
     return math.hypot(x[-1, 0] - rest, x[-1, 1] / w)
 
 
-# --------------------------------------------------------------------------- seed eqs. 4-10
+# --------------------------------------------------------------------------- the paper's eqs. 4-10
 
 
 @pytest.mark.parametrize(("length", "k", "m"), [(LENGTH, K_SPRING, MASS), (2.0, 4.0, 1.0)])
@@ -101,7 +101,7 @@ def test_unscaled_sequences_excite_more_than_unshaped_and_scaled_cancel():
     unshaped = simulate_rotational(unit, zero)
     unscaled = simulate_rotational(unit, unscaled_theta)
     shaped = simulate_rotational(scaled["x1"], scaled["theta"])
-    assert unscaled > unshaped  # seed Fig. 9
+    assert unscaled > unshaped  # the paper's Fig. 9
     assert unscaled / unshaped == pytest.approx(1.0 + LENGTH, rel=1e-6)
     assert shaped / unshaped < 1e-8
     # The library's measure agrees with the simulation.
