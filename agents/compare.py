@@ -14,7 +14,9 @@ entry point group ``crane_shaping.policies`` (``baselines`` never imports
   for the nominal model's lowest mode (a frequency it was not trained at) and
   used like the ZVD policy (the trolley; the tower's base).
 
-Loading an agent unpickles parts of an SB3 archive: use trusted folders only.
+Agents load without unpickling (:func:`agents.train.load_agent`,
+:mod:`agents.archive`); a folder of an earlier version whose statistics are a
+pickle needs ``trusted=True`` or :func:`agents.archive.convert_run`.
 """
 
 from __future__ import annotations

@@ -58,8 +58,8 @@ The output folder (``--out``, default ``sweeps/<name>``) holds:
     The best trial's run folder as :func:`agents.train.train` writes it
     (``model.zip``, ``config.yml``, ``command.txt`` with the equivalent
     ``python -m agents.train`` command, ``eval.json`` with the frequency sweep
-    and the reports, ``vecnormalize.pkl`` if the observations are
-    normalized): :func:`agents.train.load_agent` loads it.
+    and the reports, ``normalization.npz`` if the observations are
+    normalized): :func:`agents.train.load_agent` loads it without unpickling.
 ``ray/<name>/``
     Tune's experiment: per trial its reported results and checkpoints, and
     the experiment state that ``--resume`` continues (:meth:`ray.tune.Tuner.restore`:
@@ -72,8 +72,10 @@ Local Ray by default (``--num-cpus``, default all); ``--address`` runs on an
 existing cluster, whose nodes need the packages (``pip install
 "crane-shaping[train,ray]"``) and, with more than one node, a ``--storage``
 that every node reaches (a shared folder or a cloud URI). Ray and
-stable-baselines3 are imported only when a sweep runs. Model files are SB3
-archives that can carry pickled objects: load only sweeps you trust.
+stable-baselines3 are imported only when a sweep runs. The trials'
+checkpoints in Tune's experiment are SB3 archives that ``--resume`` loads with
+SB3's own loading, which unpickles: resume only sweeps you trust; the
+``best/`` export loads safely (:mod:`agents.archive`).
 """
 
 from __future__ import annotations
@@ -119,7 +121,7 @@ SAMPLERS: dict[str, int | None] = {
 }
 """Sampler names of a sweep file and their number of arguments (None: a non-empty list)."""
 
-EXPORT_FILES = ("model.zip", "config.yml", "command.txt", "eval.json", "vecnormalize.pkl")
+EXPORT_FILES = ("model.zip", "config.yml", "command.txt", "eval.json", "normalization.npz")
 """Files of a run folder that a trial's final checkpoint and the ``best/`` export hold."""
 
 STATE_FILE = "sweep_state.json"
@@ -632,6 +634,7 @@ def _trial(config: dict[str, Any]) -> None:
     from ray import tune
 
     from agents import train as T
+    from agents.archive import NormalizationStats
 
     config = _plain(config)
     algo, env_id, seed = config["algo"], config["env_id"], int(config["seed"])
@@ -691,7 +694,7 @@ def _trial(config: dict[str, Any]) -> None:
                 model.save(str(Path(folder) / "model.zip"))
                 stats = model.get_vec_normalize_env()
                 if stats is not None:
-                    stats.save(str(Path(folder) / T.VECNORMALIZE))
+                    NormalizationStats.from_vecnormalize(stats).save(Path(folder) / T.NORMALIZATION)
                 state = {"final": False, "metrics": metrics, "reports": reports,
                          "worker_pid": os.getpid()}  # fmt: skip
                 (Path(folder) / STATE_FILE).write_text(json.dumps(state, indent=1))

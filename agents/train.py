@@ -10,14 +10,17 @@ the env's block over the ``default`` block, then ``--hyperparams k=v``
 overrides. ``randomize`` in the config trains on a band of plants
 (:class:`crane_envs.wrappers.DomainRandomization`); ``normalize`` wraps the
 training envs in SB3's ``VecNormalize`` and saves its statistics as
-``vecnormalize.pkl`` (:func:`load_agent` applies them). Each run writes into its
+``normalization.npz`` (:func:`load_agent` applies them). Each run writes into its
 folder: ``model.zip``, the resolved ``config.yml``, the exact ``command.txt``,
 ``eval.json`` (residual swing of the final evaluation), ``checkpoints/`` and
 TensorBoard logs in ``tb/``. An evaluation callback reports the mean residual
 swing (``crane_envs.metrics``) as well as the reward.
 
-Model files are SB3 zip archives, which may carry pickled Python objects:
-load only files you trust.
+Loading unpickles nothing by default (:mod:`agents.archive`): the policy is
+rebuilt from ``config.yml`` and gets the archive's weights through
+``torch.load(..., weights_only=True)``; the statistics are numpy arrays.
+``load_agent(..., trusted=True)`` and ``--resume`` use SB3's own loading,
+which unpickles: only for files you trust (your own runs and checkpoints).
 """
 
 from __future__ import annotations
@@ -33,6 +36,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from agents.archive import NORMALIZATION
 from crane_envs.extras import entry_point
 
 if TYPE_CHECKING:
@@ -42,6 +46,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "HYPERPARAMS",
+    "NORMALIZATION",
     "RESIDUAL_KEYS",
     "RUN_KEYS",
     "VECNORMALIZE",
@@ -297,29 +302,46 @@ def evaluate_model(
 
 
 VECNORMALIZE = "vecnormalize.pkl"
-"""Observation-normalization statistics saved beside a model trained with ``normalize``."""
+"""SB3's pickled ``VecNormalize`` (checkpoints; run folders of earlier versions)."""
 
 
 def _vecnormalize_beside(checkpoint: Path) -> Path | None:
-    """Return the statistics saved with a checkpoint (``model_N_steps.zip``), if any."""
+    """Return the statistics saved with a checkpoint (``model_N_steps.zip``), if any.
+
+    Those of a checkpoint (SB3's ``model_vecnormalize_N_steps.pkl``) first,
+    then the folder's ``normalization.npz``, then its ``vecnormalize.pkl``.
+    """
+    from agents.archive import NORMALIZATION
+
     stem = checkpoint.stem  # model_1024_steps
     prefix, _, rest = stem.partition("_")
     candidate = checkpoint.with_name(f"{prefix}_vecnormalize_{rest}.pkl")
     if candidate.is_file():
         return candidate
-    beside = checkpoint.with_name(VECNORMALIZE)
-    return beside if beside.is_file() else None
+    for name in (NORMALIZATION, VECNORMALIZE):
+        beside = checkpoint.with_name(name)
+        if beside.is_file():
+            return beside
+    return None
 
 
-def load_agent(run_dir: str | Path, env: Any = None) -> Any:
+def _spaces_env(config: Mapping[str, Any]) -> Any:
+    """Return the env whose spaces a run's model has (the training env, not randomized)."""
+    return make_env(
+        config["env_id"], config.get("env_kwargs") or {}, {}, config.get("residual") or None
+    )
+
+
+def load_agent(run_dir: str | Path, env: Any = None, *, trusted: bool = False) -> Any:
     """Load a trained agent as a policy with SB3's ``predict`` on the env's raw observations.
 
-    Reads ``model.zip`` and, if present, ``vecnormalize.pkl`` (observations
-    are then normalized with the saved statistics). A residual agent
-    (config key ``residual``) gets its base policy designed on ``env`` (the
-    nominal env; default: built from the run's ``env_id`` and
-    ``env_kwargs``). SB3 archives can carry pickled objects: load only runs
-    you trust.
+    Reads ``config.yml``, ``model.zip`` and, if present,
+    ``normalization.npz`` (observations are then normalized with the saved
+    statistics). By default nothing is unpickled (:mod:`agents.archive`):
+    the policy is rebuilt from the config and loaded with the archive's
+    weights only. A residual agent (config key ``residual``) gets its base
+    policy designed on ``env`` (the nominal env; default: built from the
+    run's ``env_id`` and ``env_kwargs``).
 
     Parameters
     ----------
@@ -327,20 +349,55 @@ def load_agent(run_dir: str | Path, env: Any = None) -> Any:
         A run folder of :func:`train` (or a shipped agent in ``agents/models``).
     env : gymnasium.Env, optional
         The nominal env a residual agent's base policy is designed on.
-    """
-    import pickle
+    trusted : bool
+        Load with SB3's ``Model.load`` and unpickle ``vecnormalize.pkl`` if the
+        folder has no ``normalization.npz`` (runs of earlier versions). Either
+        runs any code the files name: only for folders you trust.
 
+    Raises
+    ------
+    agents.archive.UnsafeArchiveError
+        Without ``trusted``, for a folder whose statistics exist only as a pickle.
+    FileNotFoundError
+        For a folder without ``config.yml`` or ``model.zip``.
+    """
     import yaml
 
+    from agents.archive import NormalizationStats, UnsafeArchiveError, load_model
+
     run = Path(run_dir)
+    for name in ("config.yml", "model.zip"):
+        if not (run / name).is_file():
+            raise FileNotFoundError(f"run_dir {str(run)!r} has no {name}: not a run folder")
     config = yaml.safe_load((run / "config.yml").read_text())
-    cls = _algorithms()[config["algo"]]
-    model = cls.load(str(run / "model.zip"), device="cpu")
-    stats_path = run / VECNORMALIZE
-    stats = None
-    if stats_path.is_file():
-        with stats_path.open("rb") as f:
-            stats = pickle.load(f)  # trusted file, written by train()
+    safe_stats, pickled_stats = run / NORMALIZATION, run / VECNORMALIZE
+    stats: Any = None
+    if trusted:
+        import pickle
+
+        model = _algorithms()[config["algo"]].load(str(run / "model.zip"), device="cpu")
+        if not safe_stats.is_file() and pickled_stats.is_file():
+            with pickled_stats.open("rb") as f:
+                stats = pickle.load(f)  # the caller trusts this folder
+    elif not safe_stats.is_file() and pickled_stats.is_file():
+        raise UnsafeArchiveError(
+            f"{run} keeps its normalization statistics only as a pickle ({VECNORMALIZE}), "
+            "which can run code when loaded: if you trust the folder, pass trusted=True, or "
+            f"write {NORMALIZATION} once with agents.archive.convert_run({str(run)!r})"
+        )
+    else:
+        algorithms = _algorithms()
+        if config.get("algo") not in algorithms:
+            raise ValueError(
+                f"config.yml's algo must be one of {sorted(algorithms)}, got {config.get('algo')!r}"
+            )
+        spaces = _spaces_env(config)
+        try:
+            model = load_model(run / "model.zip", algorithms[config["algo"]], config, spaces)
+        finally:
+            spaces.close()
+    if stats is None and safe_stats.is_file():
+        stats = NormalizationStats.load(safe_stats)
     return policy_from_model(model, config, stats, env)
 
 
@@ -355,7 +412,7 @@ def policy_from_model(
         The model.
     config : mapping
         Its resolved config (``env_id``, ``env_kwargs``, ``residual``).
-    stats : VecNormalize, optional
+    stats : VecNormalize or agents.archive.NormalizationStats, optional
         Observation statistics to normalize with (``model.get_vec_normalize_env()``).
     env : gymnasium.Env, optional
         The nominal env a residual agent's base policy is designed on
@@ -390,7 +447,7 @@ class Agent:
         The trained model.
     config : dict
         The run's resolved config.
-    stats : VecNormalize or None
+    stats : VecNormalize, agents.archive.NormalizationStats or None
         Observation statistics the model was trained with.
     command : ResidualCommand or None
         For a residual agent, its base policy and combination rule.
@@ -566,8 +623,12 @@ def train(
         from stable_baselines3.common.vec_env import VecNormalize
 
         stats = None if resume is None else _vecnormalize_beside(Path(resume))
-        if stats is not None:
-            normalizer = VecNormalize.load(str(stats), vec_env)
+        if stats is not None and stats.suffix == ".npz":
+            from agents.archive import NormalizationStats
+
+            normalizer = NormalizationStats.load(stats).apply_to(VecNormalize(vec_env))
+        elif stats is not None:
+            normalizer = VecNormalize.load(str(stats), vec_env)  # a checkpoint of this run
         else:
             normalizer = VecNormalize(vec_env, gamma=float(config.get("gamma", 0.99)))
         vec_env = normalizer
@@ -605,7 +666,9 @@ def train(
     model_path = run_dir / "model.zip"
     model.save(str(model_path))
     if normalizer is not None:
-        normalizer.save(str(run_dir / VECNORMALIZE))
+        from agents.archive import NormalizationStats
+
+        NormalizationStats.from_vecnormalize(normalizer).save(run_dir / NORMALIZATION)
     evaluation = evaluate_model(live, eval_env, eval_episodes, seed + 10_000)
     evaluation["timesteps"] = float(model.num_timesteps)
     evaluation["train_seconds"] = seconds

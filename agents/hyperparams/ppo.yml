@@ -1,7 +1,7 @@
 # PPO hyperparameters, keyed by env id; each env block overrides `default`.
 # Loaded with yaml.safe_load by agents.train. `n_timesteps`, `n_envs`,
 # `env_kwargs`, `randomize`, `normalize` (VecNormalize of observations and
-# rewards, saved as vecnormalize.pkl beside the model) and `residual` (a
+# rewards, saved as normalization.npz beside the model) and `residual` (a
 # feedback correction of a baseline policy: base, scale, deadband, window,
 # reward; see agents.residual; null for none) are the run's; every other key
 # goes to stable_baselines3.PPO. `vec_env`: `dummy` (SB3's DummyVecEnv of

@@ -126,17 +126,22 @@ def test_normalized_observations_are_saved_and_applied_when_loading(tmp_path):
     result = T.train("ppo", PLANAR, 0, timesteps=1024, hyperparams=hyper, out=tmp_path / "n",
                      checkpoint_freq=512, **quiet)  # fmt: skip
     run = tmp_path / "n"
-    assert (run / "vecnormalize.pkl").is_file()
+    assert (run / "normalization.npz").is_file() and not (run / "vecnormalize.pkl").exists()
     assert (run / "checkpoints" / "model_vecnormalize_512_steps.pkl").is_file()
     agent = T.load_agent(run)
     env = gym.make(PLANAR)
     obs, _ = env.reset(seed=0)
     action, _ = agent.predict(obs)
-    # the agent's action is the model's on the normalized observation
-    with (run / "vecnormalize.pkl").open("rb") as f:
+    # the agent's action is the model's on the observation normalized as SB3's VecNormalize
+    # does it: SB3's own (pickling) load of the model, with the statistics SB3 pickled at
+    # the last step (the checkpoint callback's; no step follows it)
+    from stable_baselines3 import PPO
+
+    with (run / "checkpoints" / "model_vecnormalize_1024_steps.pkl").open("rb") as f:
         stats = pickle.load(f)  # written by the run above
     assert isinstance(stats, VecNormalize)
-    expected, _ = agent.model.predict(stats.normalize_obs(obs), deterministic=True)
+    reference = PPO.load(str(run / "model.zip"), device="cpu")
+    expected, _ = reference.predict(stats.normalize_obs(obs), deterministic=True)
     np.testing.assert_array_equal(action, expected)
     assert not np.allclose(stats.normalize_obs(obs), obs)
     assert math.isfinite(result.evaluation["residual_swing_deg"])
