@@ -1,4 +1,4 @@
-r"""Reproduce the seed paper's figures and check its claims on the envs.
+r"""Reproduce the paper's figures and check its claims on the envs.
 
 ``crane-shaping-reproduce`` (also ``python -m baselines.reproduction``)
 runs, in the registered envs, every time response of Vaughan & Singhose's
@@ -10,7 +10,7 @@ writes into its output folder (default ``reproduction/``):
     Each claim of the paper, the figure measured in our simulations, the
     criterion and *holds* / *does not hold* (also printed).
 ``fig01_shaping_process.png``
-    A step convolved with a ZV shaper (seed Fig. 1).
+    A step convolved with a ZV shaper (the paper's Fig. 1).
 ``fig02_03_vector_diagrams.png``
     Single-input vector diagrams: two impulses and their resultant, then a
     third vector opposite it (Figs. 2-3).
@@ -52,9 +52,11 @@ responses of a system).
 
 The plots need matplotlib (the ``plot`` extra); without it they are skipped
 with a message and the claims are still checked and written. The command
-prints its run time; it exits with status 1 if an acceptance claim (one
-the suite must reproduce; the other rows are the paper's statements under
-test) does not hold.
+prints its run time. Its table marks each row's kind: a *required* row is a
+result the suite must reproduce (the command exits with status 1 if one
+does not hold); a *tested* row is a statement of the paper checked on the
+envs and reported either way (the tower's quoted 0.22 Hz, the realistic
+drive's figures).
 """
 
 from __future__ import annotations

@@ -100,7 +100,7 @@ def claims(runs: BeamRuns) -> list[Claim]:
             "> 1",
             r_un > 1.0,
             r_un,
-            acceptance=True,
+            required=True,
         ),
         Claim(
             "fig9.scaled",
@@ -111,7 +111,7 @@ def claims(runs: BeamRuns) -> list[Claim]:
             "< 1 %",
             r_sc < 0.01,
             r_sc,
-            acceptance=True,
+            required=True,
         ),
     ]
     design = mi.mi_zv(model, "x1", "theta")
@@ -134,7 +134,7 @@ def claims(runs: BeamRuns) -> list[Claim]:
             "|sum - 1| < 1e-9, |move - 1| < 1e-6",
             abs(sums - 1.0) < 1e-9 and abs(moved - 1.0) < 1e-6 and eq9,
             sums,
-            acceptance=True,
+            required=True,
         )
     )
     ratio = float(model.input_gains[0, 0] / model.input_gains[0, 1])

@@ -59,9 +59,9 @@ class Reproduction:
         raise KeyError(f"unknown claim {key!r}; known: {[c.key for c in self.claims]}")
 
     @property
-    def acceptance_holds(self) -> bool:
-        """Whether every claim of the acceptance list holds."""
-        return all(c.holds for c in self.claims if c.acceptance)
+    def required_hold(self) -> bool:
+        """Whether every required claim holds (the tested ones are reported, not required)."""
+        return all(c.holds for c in self.claims if c.required)
 
 
 def reproduce(
@@ -157,7 +157,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     Returns
     -------
     int
-        0 if every claim of the acceptance list holds, else 1; bad options
+        0 if every required claim holds, else 1 (tested claims do not count); bad options
         raise ``SystemExit(2)`` after a message on stderr.
     """
     parser = argparse.ArgumentParser(
@@ -188,8 +188,21 @@ def main(argv: Sequence[str] | None = None) -> int:
     )
     parts = ", ".join(f"{k} {v:.1f} s" for k, v in result.timings.items() if k != "total")
     print(f"total run time: {result.timings['total']:.1f} s ({parts})")
-    failed = [c.key for c in result.claims if c.acceptance and not c.holds]
+    rows = {c.key: i for i, c in enumerate(result.claims, 1)}
+    failed = [c.key for c in result.claims if c.required and not c.holds]
+    tested = [c.key for c in result.claims if not c.required and not c.holds]
+    n_req = sum(c.required for c in result.claims)
+    print(
+        f"required claims: {n_req - len(failed)} of {n_req} hold"
+        + (f"; tested statements of the paper that do not hold on the envs (reported, not "
+           f"required): {', '.join(f'row {rows[k]} ({k})' for k in tested)}" if tested else "")
+    )  # fmt: skip
     if failed:
-        print(f"acceptance claims that do not hold: {', '.join(failed)}", file=sys.stderr)
+        print(
+            "required claims that do not hold: "
+            + ", ".join(f"row {rows[k]} ({k})" for k in failed)
+            + " (exit status 1)",
+            file=sys.stderr,
+        )
         return 1
     return 0

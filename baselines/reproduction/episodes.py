@@ -21,7 +21,7 @@ __all__ = [
     "BEAM_DISTANCE",
     "BEAM_ID",
     "FREQUENCY_ERROR",
-    "SEED_TOWER_HZ",
+    "PAPER_TOWER_HZ",
     "TOWER_DISTANCE",
     "TWO_MASS_DISTANCE",
     "TWO_MASS_ID",
@@ -33,10 +33,10 @@ __all__ = [
 ]
 
 TWO_MASS_ID = "crane_envs/TwoMassSpringDamper-v0"
-"""The two-mass-spring-damper of the seed's Fig. 6."""
+"""The two-mass-spring-damper of the paper's Fig. 6."""
 
 BEAM_ID = "crane_envs/BeamSpringMass-v0"
-"""The beam-spring-mass model of the seed's Fig. 8."""
+"""The beam-spring-mass model of the paper's Fig. 8."""
 
 TWO_MASS_DISTANCE = 0.75
 """Move of the two-mass model (m): +2 N for 0.5 s, a 1 s coast, -2 N for 0.5 s.
@@ -54,8 +54,8 @@ TOWER_DISTANCE = 1.0
 FREQUENCY_ERROR = -0.2
 """Frequency error of Fig. 15: the plant's stiffness is (1 - 0.2)^2 of the nominal."""
 
-SEED_TOWER_HZ = 0.22
-"""The seed's "approximately 0.22 Hz" for l = 1.245 m, r = 0.8 m (Sec. IV-C)."""
+PAPER_TOWER_HZ = 0.22
+"""The paper's "approximately 0.22 Hz" for l = 1.245 m, r = 0.8 m (Sec. IV-C)."""
 
 FloatArray = NDArray[np.float64]
 

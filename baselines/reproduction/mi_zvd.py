@@ -63,7 +63,7 @@ def claims(runs: TwoMassRuns) -> list[Claim]:
             "< 1 %",
             r14 < 0.01,
             r14,
-            acceptance=True,
+            required=True,
         )
     )
     zv_err, zvd_err = residual("error.zv"), residual("error.mi_zvd")
@@ -83,7 +83,7 @@ def claims(runs: TwoMassRuns) -> list[Claim]:
             "<= 0.4",
             r15 <= 0.4,
             r15,
-            acceptance=True,
+            required=True,
         )
     )
     return found

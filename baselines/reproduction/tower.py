@@ -1,10 +1,10 @@
 """Sec. IV-C: the rotating tower crane, base travel across the jib, MI-ZV slewing (Figs. 10-12).
 
-``TowerCrane-v0`` with the seed's configuration (l = 1.245 m, r = 0.8 m, the
+``TowerCrane-v0`` with the paper's configuration (l = 1.245 m, r = 0.8 m, the
 jib along +x) moves its base 1 m along +y, perpendicular to the jib: the
 unshaped move excites tangential swing only; MI-ZV slews the jib to cancel
 it, and the slewing's centripetal effects leave a small radial swing. Run
-with the ideal drive (the acceptance claims) and the realistic one.
+with the ideal drive (the required claims) and the realistic one.
 """
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ from baselines import policies as P
 from baselines.evaluation import TOWER_ID, make_env
 from baselines.reproduction.claims import Claim, pct
 from baselines.reproduction.episodes import (
-    SEED_TOWER_HZ,
+    PAPER_TOWER_HZ,
     TOWER_DISTANCE,
     EpisodeTrace,
     Recorder,
@@ -132,13 +132,13 @@ def claims(runs: TowerRuns) -> list[Claim]:
                 Claim(
                     "tower.frequency",
                     "Sec. IV-C",
-                    f"The natural frequency is approximately {SEED_TOWER_HZ} Hz with "
+                    f"The natural frequency is approximately {PAPER_TOWER_HZ} Hz with "
                     "l = 1.245 m, r = 0.8 m.",
                     f"{f_sim:.3f} Hz ({f_sim:.4f} Hz from the zero crossings of the free "
                     f"tangential swing; modal model sqrt(g/l)/2 pi = {f_model:.4f} Hz): the "
                     "paper's figure does not follow from l = 1.245 m",
-                    f"within 10 % of {SEED_TOWER_HZ} Hz",
-                    abs(f_sim - SEED_TOWER_HZ) < 0.1 * SEED_TOWER_HZ,
+                    f"within 10 % of {PAPER_TOWER_HZ} Hz",
+                    abs(f_sim - PAPER_TOWER_HZ) < 0.1 * PAPER_TOWER_HZ,
                     f_sim,
                 )
             )
@@ -153,7 +153,7 @@ def claims(runs: TowerRuns) -> list[Claim]:
                 "radial peak < 0.1 % of the tangential residual",
                 tang_u > 0.0 and peak_rad_u < 1e-3 * tang_u,
                 peak_rad_u,
-                acceptance=acc,
+                required=acc,
             )
         )
         removed = 1.0 - tang_m / tang_u
@@ -167,7 +167,7 @@ def claims(runs: TowerRuns) -> list[Claim]:
                 ">= 95 % removed",
                 removed >= 0.95,
                 removed,
-                acceptance=acc,
+                required=acc,
             )
         )
         found.append(
@@ -180,7 +180,7 @@ def claims(runs: TowerRuns) -> list[Claim]:
                 "> 0 and < 10 % of the unshaped residual",
                 0.0 < rad_m < 0.1 * tang_u,
                 rad_m,
-                acceptance=acc,
+                required=acc,
             )
         )
         reduced = 1.0 - tot_m / tot_u
@@ -194,7 +194,7 @@ def claims(runs: TowerRuns) -> list[Claim]:
                 ">= 90 % less",
                 reduced >= 0.9,
                 reduced,
-                acceptance=acc,
+                required=acc,
             )
         )
     return found

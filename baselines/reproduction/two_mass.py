@@ -185,7 +185,7 @@ def claims(runs: TwoMassRuns) -> list[Claim]:
             "< 1e-6 F",
             gap7 < 1e-6 * fmax and bool(np.array_equal(t7.commands["u1"], t7u.commands["u1"])),
             gap7,
-            acceptance=True,
+            required=True,
         )
     )
     r7 = runs.residual("fig7.mi_zv") / base7
@@ -198,7 +198,7 @@ def claims(runs: TwoMassRuns) -> list[Claim]:
             "< 1 %",
             r7 < 0.01,
             r7,
-            acceptance=True,
+            required=True,
         )
     )
     return found

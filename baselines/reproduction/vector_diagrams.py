@@ -29,7 +29,7 @@ def _sign_normalized(model: Any) -> Any:
     """Return the model with the modal coordinate's sign flipped if the first gain is negative.
 
     The sign of a modal coordinate is a convention; drawing the vector
-    diagram with the first input's vector pointing outward, as the seed
+    diagram with the first input's vector pointing outward, as the paper
     does, needs a positive first gain (the two-mass model's deflection
     x2 - x1 - L0 has gain -1/M1 for u1).
     """

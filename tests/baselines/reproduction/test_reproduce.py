@@ -1,4 +1,4 @@
-"""The paper reproduction: every acceptance claim of issue 6 holds on the envs.
+"""The paper reproduction: every required claim holds on the envs.
 
 The reproduction runs once (module fixture) into a temporary folder; the
 claims are checked both through its claims table and directly on the
@@ -9,6 +9,7 @@ the commands.
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import io
 import math
 import re
@@ -21,7 +22,7 @@ from baselines import reproduction as R
 from baselines.reference_commands import shape_samples
 from baselines.shapers import Shaper, residual_vibration, zv, zvd
 
-ACCEPTANCE = {
+REQUIRED = {
     "fig7.sum",
     "fig7.mi_zv",
     "fig9.unscaled",
@@ -62,10 +63,10 @@ def residual(res, key):
     return float(res.traces[key].metrics["residual_swing"])
 
 
-def test_every_acceptance_claim_holds_and_the_table_says_so(result):
+def test_every_required_claim_holds_and_the_table_says_so(result):
     res, out = result
-    keys = {c.key for c in res.claims if c.acceptance}
-    assert keys == ACCEPTANCE
+    keys = {c.key for c in res.claims if c.required}
+    assert keys == REQUIRED
     table = (out / "claims.md").read_text(encoding="utf-8")
     rows = [ln for ln in table.splitlines() if ln.startswith("| ") and not ln.startswith("| #")]
     assert len(rows) == len(res.claims)
@@ -74,10 +75,11 @@ def test_every_acceptance_claim_holds_and_the_table_says_so(result):
         assert row.rstrip().endswith(f"| {claim.verdict} |") or (
             not claim.holds and row.rstrip().endswith(f"| **{claim.verdict}** |")
         )
-        if claim.acceptance:
+        assert f"| {'required' if claim.required else 'tested'} |" in row
+        if claim.required:
             assert claim.holds, (claim.key, claim.measured)
             assert row.rstrip().endswith("| holds |"), row
-    assert res.acceptance_holds
+    assert res.required_hold
     assert R.claims_table(res.claims) in table
 
 
@@ -184,6 +186,10 @@ def test_the_command_runs_end_to_end_and_prints_the_table_and_its_time(tmp_path,
     assert status == 0
     assert (out / "claims.md").exists()
     assert re.search(r"total run time: [0-9.]+ s", text)
+    n_req = len(REQUIRED)
+    assert f"required claims: {n_req} of {n_req} hold" in text
+    # the paper's 0.22 Hz is a tested statement: named as not holding, without failing the run
+    assert re.search(r"do not hold on the envs .*row \d+ \(tower\.frequency\)", text)
     # deterministic: the rows this run shares with the full run are identical
     full = {row.split(" | ", 1)[1] for row in R.claims_table(res.claims).splitlines()[2:]}
     rows = [ln for ln in text.splitlines() if ln.startswith("| ") and not ln.startswith("| #")]
@@ -198,11 +204,33 @@ def test_bad_options_exit_with_status_2():
     assert exc.value.code == 2
 
 
-def test_the_readme_table_is_the_commands_when_the_readme_has_the_section(result):
+def test_the_guide_page_reproducing_the_paper_holds_the_commands_claims_table(result):
     res, _ = result
-    readme = Path(__file__).resolve().parents[3] / "README.md"
-    text = readme.read_text(encoding="utf-8")
-    if "## Reproducing the paper" not in text:
-        pytest.skip("README has no 'Reproducing the paper' section yet")
-    section = text.split("## Reproducing the paper", 1)[1]
-    assert R.claims_table(res.claims) in section
+    page = Path(__file__).resolve().parents[3] / "docs" / "guide" / "reproduction.md"
+    assert page.is_file(), f"{page} is missing: the guide page of the paper's reproduction"
+    text = page.read_text(encoding="utf-8")
+    assert text.startswith("# Reproducing the paper\n"), (
+        f"{page} does not start with the heading '# Reproducing the paper'"
+    )
+    assert R.claims_table(res.claims) in text, (
+        f"the claims table in {page} is not the one crane-shaping-reproduce writes"
+    )
+
+
+def test_the_command_exits_1_naming_the_row_when_a_required_claim_fails(
+    result, monkeypatch, tmp_path
+):
+    res, _ = result
+    broken = [dataclasses.replace(c, holds=c.key != "fig7.mi_zv" and c.holds) for c in res.claims]
+    assert sum(c.key == "fig7.mi_zv" and c.required for c in broken) == 1
+    monkeypatch.setattr(
+        "baselines.reproduction.command.reproduce",
+        lambda *a, **k: R.Reproduction(broken, res.traces, [], {"total": 0.0}),
+    )
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        status = R.main(["--out", str(tmp_path), "--no-plots"])
+    assert status == 1
+    row = 1 + [c.key for c in broken].index("fig7.mi_zv")
+    assert f"required claims that do not hold: row {row} (fig7.mi_zv)" in err.getvalue()
+    assert f"{len(REQUIRED) - 1} of {len(REQUIRED)} hold" in out.getvalue()
