@@ -3,8 +3,8 @@
 Each section module of the reproduction returns its :class:`Claim` objects:
 the paper's statement, what the envs measured (with units), the criterion
 and whether it holds. :func:`claims_table` renders them as the markdown
-table of ``claims.md`` (and of the README), :func:`claims_markdown` the
-whole file.
+table of ``claims.md`` (and of the guide page on the reproduction),
+:func:`claims_markdown` the whole file.
 """
 
 from __future__ import annotations
@@ -75,7 +75,7 @@ def num(x: float, digits: int = 4) -> str:
 
 
 def claims_table(claims: Sequence[Claim]) -> str:
-    """Return the claims as a markdown table (the table of ``claims.md`` and the README).
+    """Return the claims as a markdown table (that of ``claims.md`` and the guide page).
 
     Pipes inside the cells (``|A_R|``) are escaped.
     """
