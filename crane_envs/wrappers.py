@@ -86,6 +86,9 @@ class DomainRandomization(gym.Env):
         self.action_space = self.env.action_space
         self.observation_space = self.env.observation_space
         self.render_mode = self.env.render_mode
+        # the inner env's rate (1 / control_dt), not the class default
+        self.metadata = {**type(self).metadata, **getattr(self.env, "metadata", {})}
+        self.render_label: str | None = None
         self.plant: dict[str, float] = {}
 
     def _check_ranges(self) -> None:
@@ -132,6 +135,8 @@ class DomainRandomization(gym.Env):
         kwargs.pop("frequency_error", None)
         self.env.close()
         self.env = gym.make(self.env_id, **kwargs).unwrapped
+        if self.render_label is not None:  # the policy name drawn on the frames
+            self.env.render_label = self.render_label
         inner_seed = int(self.np_random.integers(2**31 - 1))
         obs, info = self.env.reset(seed=inner_seed, options=options)
         info["plant"] = dict(self.plant)

@@ -322,6 +322,13 @@ class CraneEnv(gym.Env):
                 f"({self.physics_dt!r} s) long"
             )
         self.n_substeps = round(n_sub)
+        rate = 1.0 / self.control_dt
+        self.metadata = {
+            **type(self).metadata,
+            "render_fps": round(rate) if abs(rate - round(rate)) <= 1e-9 * rate else rate,
+        }
+        """The class's metadata with ``render_fps`` the control rate, ``1 / control_dt`` (an int
+        when it is a whole number): a recorded video plays in simulated time."""
         modes = self.metadata["render_modes"]
         render_mode = args["render_mode"]
         if render_mode is not None and not (isinstance(render_mode, str) and render_mode in modes):
@@ -346,6 +353,11 @@ class CraneEnv(gym.Env):
         self._weights = (weights["swing"], weights["position"], weights["effort"])
         self._neg_weights = (-weights["swing"], -weights["position"], -weights["effort"])
         self._renderer: Any = None
+        self.render_label: str | None = None
+        """Name drawn on the rendered frames (the active policy's, e.g. ``"ZVD"``); None for none.
+
+        Set it on the unwrapped env: ``env.unwrapped.render_label = "ZVD"``.
+        """
         self._references: list[RawReference] = []
         self._targets: list[float] = []
         self._time = 0.0
@@ -785,7 +797,12 @@ class CraneEnv(gym.Env):
         return real_array(action, (n_act,), expected).tolist()
 
     def render(self) -> np.ndarray | None:
-        """Draw the crane (``rgb_array``: an (H, W, 3) uint8 array; ``human``: a window)."""
+        """Draw the crane (``rgb_array``: a (400, 600, 3) uint8 array; ``human``: a window).
+
+        Both modes draw the same frames (:class:`crane_envs.rendering.CraneRenderer`),
+        with the time, the swing and :attr:`render_label` in the header;
+        ``human`` shows them at ``metadata["render_fps"]``, the control rate.
+        """
         if self.render_mode is None:
             gym.logger.warn("render() called without a render_mode; pass render_mode= to make()")
             return None
@@ -793,9 +810,19 @@ class CraneEnv(gym.Env):
             from crane_envs.rendering import CraneRenderer
 
             self._renderer = CraneRenderer(self.render_mode, self.metadata["render_fps"])
-        return self._renderer.draw(self._scene())
+        return self._renderer.draw(self._render_scene())
+
+    def _render_scene(self) -> dict[str, Any]:
+        """Return the scene to draw: the family's :meth:`_scene` and :attr:`render_label`."""
+        if self.model is None:  # type: ignore[attr-defined]
+            raise RuntimeError("call reset() before render()")
+        scene = self._scene()
+        label = self.render_label
+        scene["label"] = None if label is None else str(label)
+        return scene
 
     def _scene(self) -> dict[str, Any]:  # pragma: no cover - abstract
+        """Return what the renderer draws (see :class:`crane_envs.rendering.CraneRenderer`)."""
         raise NotImplementedError
 
     def close(self) -> None:

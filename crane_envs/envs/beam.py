@@ -1,4 +1,4 @@
-"""``crane_envs/BeamSpringMass-v0``: the seed paper's beam-spring-mass model (Fig. 8).
+"""``crane_envs/BeamSpringMass-v0``: the beam-spring-mass model of Vaughan & Singhose (Fig. 8).
 
 The env (:class:`BeamSpringMassEnv`, on the shared
 :class:`~crane_envs.envs.spring.SpringEnv`) over the pymunk model of
@@ -38,7 +38,7 @@ class BeamSpringMassEnv(SpringEnv):
     unequally: ``modal_model()`` has the spring deflection
     :math:`x_3 - e - L_0` (m) as modal coordinate and, per unit actuator
     acceleration, gains :math:`-1` for ``x1`` and :math:`+L\cos\theta` (m per
-    rad) for ``theta``, whose ratio at :math:`\theta = 0` is the seed's
+    rad) for ``theta``, whose ratio at :math:`\theta = 0` is the paper's
     eq. 10 scaling :math:`-1/L`. At reset a move is drawn with the raw
     reference: a rectangular velocity pulse of ``x1`` at its top speed
     (:class:`~crane_envs.envs.base.PulseReference`); ``theta``'s is to hold
@@ -98,6 +98,10 @@ class BeamSpringMassEnv(SpringEnv):
     exact with damping); ``episode_metrics`` is
     as for the cranes with that amplitude, ``final_position_error`` of the
     beam end (m) and ``effort`` in m/s + rad/s.
+    The env truncates itself, whatever ``control_dt``: ``gymnasium.make``
+    adds no ``TimeLimit`` and ``spec.max_episode_steps`` is None; the step
+    limit is the ``episode_duration`` argument (``episode_duration /
+    control_dt`` steps).
 
     ## Arguments
 
@@ -131,6 +135,15 @@ class BeamSpringMassEnv(SpringEnv):
     outside the ranges) raise ``ValueError`` naming the argument; an unknown
     keyword raises ``TypeError``. ``reset`` options as for
     ``TwoMassSpringDamper-v0`` (``distance`` within the rail).
+
+    Rendering: ``render_mode="rgb_array"`` returns 600 x 200 RGB frames drawn
+    with numpy alone (no pygame): the base on its rail and the mass (positions to scale, with
+    a scale bar; heights schematic), the beam at its angle, the spring and
+    the targets, labelled; ``metadata["render_fps"]`` is
+    the control rate 1 / ``control_dt``. The header shows the time, the
+    spring deflection and ``env.unwrapped.render_label``, a name for the
+    active policy (None, the default, shows none):
+    ``env.unwrapped.render_label = "MI-ZV"``.
 
     ## Version History
 
@@ -257,10 +270,21 @@ class BeamSpringMassEnv(SpringEnv):
         m = self.model
         assert m is not None
         x1, e, x3 = m.drives["x1"].position, m.beam_end, m.mass_position
+        ref: Any = self._references[0]  # a distance of its own
+        d = ref.distance
+        tb, tm = self._targets[0], self._mass_target
+        pad = 0.2 * self.config.rest_length  # room for the vibration
         return {
-            "limits": self.rail_limits,
-            "boxes": [(x3, 0.08)],
-            "beams": [x1, e],
-            "springs": [(e, x3), (x1, e)],
-            "target": self._mass_target,
+            "kind": "beam",
+            "extent": (min(tb - d, tb) - pad, max(tm - d, tm) + pad),
+            "bodies": (x1, e, x3),
+            "base": x1,
+            "end": e,
+            "theta": m.drives["theta"].position,
+            "mass": x3,
+            "mass_start": tm - d,
+            "targets": (tb, tm),
+            "time": self._time,
+            "deflection": m.deflection[0],
+            "swing": self._swing(),
         }

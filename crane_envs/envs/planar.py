@@ -123,7 +123,10 @@ class PlanarCraneEnv(CraneEnv):
     ``move_completed``, ``settling_time`` (s), ``settled``,
     ``final_position_error`` (m), ``effort`` (m/s), ``clipped_steps`` and
     ``terminated_early`` (see :mod:`crane_envs.metrics`). Every step's info has
-    ``swing_amplitude`` (rad) and ``reward_terms``.
+    ``swing_amplitude`` (rad) and ``reward_terms``. The env truncates itself,
+    whatever ``control_dt``: ``gymnasium.make`` adds no ``TimeLimit`` and
+    ``spec.max_episode_steps`` is None; the step limit is the
+    ``episode_duration`` argument (``episode_duration / control_dt`` steps).
 
     ## Arguments
 
@@ -167,6 +170,17 @@ class PlanarCraneEnv(CraneEnv):
     ``hoist_distance`` keeping the cable within its limits, ``swing`` a
     sequence of finite numbers with angles within ±90 degrees and rates within
     ±1000 rad/s.
+
+    Rendering: ``render_mode="rgb_array"`` returns 600 x 400 RGB frames of
+    the crane in side view (the girder over the travel range, the trolley on
+    its wheels, the cable, hook block and payload with its recent path, the
+    target and a scale bar; the view fits the move and the cable's reach);
+    ``"human"`` shows the same frames in a window (pygame, the ``render``
+    extra) at ``metadata["render_fps"]`` frames/s, the control rate
+    1 / ``control_dt``, so a recorded video plays in simulated time. The
+    header shows the time, the cable's swing angle and amplitude, and
+    ``env.unwrapped.render_label``, a name for the active policy (None, the
+    default, shows none): ``env.unwrapped.render_label = "ZVD"``.
 
     ## Version History
 
@@ -370,21 +384,29 @@ class PlanarCraneEnv(CraneEnv):
     def _scene(self) -> dict[str, Any]:
         m = self.model
         assert m is not None
+        cfg = self.config
         sx = m.suspension_x
         points = [(sx + x, y) for x, y in m.relative_positions()]
+        refs: list[Any] = self._references  # PulseReference: a distance each
+        travel = sum(
+            r.distance for n, r in zip(self.input_names, refs, strict=True) if n != "hoist"
+        )
+        if cfg.hoist:
+            depth = cfg.cable_length_limits[1]
+        else:
+            depth = cfg.cable_length + (cfg.rigging_length if self._n_links == 2 else 0.0)
         return {
             "kind": "planar",
-            "rail": self.config.rail_limits,
-            "suspension": (m.suspension_x, 0.0),
+            "rail": cfg.rail_limits,
+            "travel": (self._suspension_target - travel, self._suspension_target),
+            "suspension": (sx, 0.0),
             "links": points,
             "target": self._suspension_target,
             "trace": list(self._trace),
             "time": self._time,
             "swing_deg": math.degrees(self._swing()),
-            "max_length": self.config.cable_length_limits[1]
-            if self.config.hoist
-            else self.config.cable_length
-            + (self.config.rigging_length if self._n_links == 2 else 0.0),
+            "angle_deg": math.degrees(self._links[0][0]),
+            "max_length": depth,
         }
 
 

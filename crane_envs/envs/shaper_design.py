@@ -113,6 +113,9 @@ class ShaperDesignEnv(gym.Env):
     holds ``shaper`` (``{"amplitudes": [...], "times": [...]}``, s),
     ``worst_vibration`` (fraction), ``design_vibration`` (at
     :math:`\omega_m`), ``duration`` (s) and ``duration_periods``.
+    The env ends its episodes itself, after one step: ``gymnasium.make``
+    adds no ``TimeLimit`` and ``spec.max_episode_steps`` is None (there is
+    no step limit argument to set). It has no render modes.
 
     ## Arguments
 

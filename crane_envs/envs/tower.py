@@ -140,6 +140,10 @@ class TowerCraneEnv(CraneEnv):
     step's ``info["episode_metrics"]`` is as for ``PlanarCrane-v0`` (effort
     sums m/s and rad/s). Every step's info has ``swing_amplitude``,
     ``swing_radial`` and ``swing_tangential`` (rad) and ``reward_terms``.
+    The env truncates itself, whatever ``control_dt``: ``gymnasium.make``
+    adds no ``TimeLimit`` and ``spec.max_episode_steps`` is None; the step
+    limit is the ``episode_duration`` argument (``episode_duration /
+    control_dt`` steps).
 
     ## Arguments
 
@@ -195,6 +199,17 @@ class TowerCraneEnv(CraneEnv):
     over 20 s up to 30 degrees (``python -m crane_envs.physics.validate``
     prints the table; 0.4 % at 10 ms). Pass ``physics_dt=0.01`` or smaller
     for more accuracy at a proportional cost.
+
+    Rendering: ``render_mode="rgb_array"`` returns 600 x 400 RGB frames: a
+    top view (the base on its track, mast, jib, counter-jib and
+    counterweight, trolley, the payload and its fading trace, the target, a
+    scale bar) beside a side elevation in the jib's plane (the radial swing)
+    and an end view (the tangential swing), each labelled with its angle;
+    ``"human"`` shows the same frames in a window (pygame, the ``render``
+    extra) at ``metadata["render_fps"]`` frames/s, the control rate
+    1 / ``control_dt``. The header shows the time, the swing amplitude and
+    ``env.unwrapped.render_label``, a name for the active policy (None, the
+    default, shows none): ``env.unwrapped.render_label = "MI-ZV"``.
 
     ## Version History
 
@@ -458,16 +473,24 @@ class TowerCraneEnv(CraneEnv):
     def _scene(self) -> dict[str, Any]:
         m = self.model
         assert m is not None
+        cfg = self.config
         radial, tangential, _, _ = self._swing_state
+        tx, ty = self._targets[0], self._targets[1]
+        refs: list[Any] = self._references  # PulseReference: a distance each
+        dx, dy, dz = m.relative_state()[:3]
         return {
             "kind": "tower",
-            "workspace": self.config.workspace,
+            "workspace": cfg.workspace,
             "base": m.base_position,
+            "base_start": (tx - refs[0].distance, ty - refs[1].distance),
+            "base_target": (tx, ty),
+            "slew_range": (self._targets[2] - refs[2].distance, self._targets[2]),
             "slew": m.slew_angle,
             "radius": m.trolley_radius,
-            "jib_length": self.config.radius_limits[1],
+            "jib_length": cfg.radius_limits[1],
             "suspension": m.suspension(),
             "payload": m.payload_position(),
+            "offset": (dx, dy, dz),
             "target": self._target_s,
             "trace": list(self._trace),
             "time": self._time,
@@ -475,6 +498,7 @@ class TowerCraneEnv(CraneEnv):
             "radial": radial,
             "tangential": tangential,
             "cable_length": m.cable_length,
+            "max_length": cfg.cable_length_limits[1],
         }
 
 

@@ -1,4 +1,4 @@
-"""``crane_envs/TwoMassSpringDamper-v0``: the seed paper's two-mass-spring-damper (Fig. 6).
+"""``crane_envs/TwoMassSpringDamper-v0``: the two-mass-spring-damper of Vaughan & Singhose (Fig. 6).
 
 The env (:class:`TwoMassSpringDamperEnv`, on the shared
 :class:`~crane_envs.envs.spring.SpringEnv`) over the pymunk model of
@@ -123,7 +123,7 @@ class _ZeroReference:
 
 
 class TwoMassSpringDamperEnv(SpringEnv):
-    r"""Move two masses joined by a spring without leaving them vibrating (seed Fig. 6).
+    r"""Move two masses joined by a spring without leaving them vibrating (the paper's Fig. 6).
 
     ## Description
 
@@ -213,6 +213,10 @@ class TwoMassSpringDamperEnv(SpringEnv):
     m), ``final_position_error`` of the centre of mass (m) and ``effort`` the
     total variation of the forces (N). The masses count as at rest when the
     raw reference has ended and both forces are zero.
+    The env truncates itself, whatever ``control_dt``: ``gymnasium.make``
+    adds no ``TimeLimit`` and ``spec.max_episode_steps`` is None; the step
+    limit is the ``episode_duration`` argument (``episode_duration /
+    control_dt`` steps).
 
     ## Arguments
 
@@ -245,6 +249,15 @@ class TwoMassSpringDamperEnv(SpringEnv):
     options: ``distance`` keeping the masses on the track, ``deflection`` two
     finite numbers with :math:`|q| <` ``rest_length`` and :math:`|\dot q| \le`
     1000 m/s.
+
+    Rendering: ``render_mode="rgb_array"`` returns 600 x 200 RGB frames drawn
+    with numpy alone (no pygame): the masses on their track (positions to
+    scale, with a scale bar), the spring (and damper), the force inputs as
+    arrows and the masses' targets, labelled; ``metadata["render_fps"]`` is
+    the control rate 1 / ``control_dt``. The header shows the time, the
+    spring deflection and ``env.unwrapped.render_label``, a name for the
+    active policy (None, the default, shows none):
+    ``env.unwrapped.render_label = "MI-ZV"``.
 
     ## Version History
 
@@ -377,10 +390,23 @@ class TwoMassSpringDamperEnv(SpringEnv):
     def _scene(self) -> dict[str, Any]:
         m = self.model
         assert m is not None
+        cfg = self.config
         x1, x2 = m.positions
+        t1, t2 = self._targets
+        ref: Any = self._references[0]  # a distance of its own
+        d = ref.distance
+        fmax = cfg.max_force
+        on = (0, 0 if cfg.u2_on == "M1" else 1)
+        pad = 0.2 * cfg.rest_length  # room for the vibration
         return {
-            "limits": self.config.track_limits,
-            "boxes": [(x1, 0.1), (x2, 0.1)],
-            "springs": [(x1, x2)],
-            "target": self._targets[1],
+            "kind": "two_mass",
+            "extent": (min(t1 - d, t1) - pad, max(t2 - d, t2) + pad),
+            "bodies": (x1, x2),
+            "masses": [(x1, "M1"), (x2, "M2")],
+            "targets": [t1, t2],
+            "forces": [(on[i], m.forces[i] / fmax, name) for i, name in enumerate(("u1", "u2"))],
+            "damper": cfg.damping > 0.0,
+            "time": self._time,
+            "deflection": m.deflection[0],
+            "swing": self._swing(),
         }
