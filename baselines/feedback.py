@@ -80,11 +80,11 @@ the top speed and 0.5 deg.
 
 References
 ----------
-.. [B] A. E. Bryson and Y.-C. Ho, *Applied Optimal Control*, 1975 (the
-   weighting rule; the finite-horizon LQ regulator).
-.. [MN] Z. N. Masoud and A. H. Nayfeh, "Sway reduction on container cranes
-   using delayed feedback controller", Nonlinear Dynamics 34, 2003 (angle
-   and delayed-position feedback on cranes).
+- [B] A. E. Bryson and Y.-C. Ho, *Applied Optimal Control*, 1975 (the
+  weighting rule; the finite-horizon LQ regulator).
+- [MN] Z. N. Masoud and A. H. Nayfeh, "Sway reduction on container cranes
+  using delayed feedback controller", Nonlinear Dynamics 34, 2003 (angle
+  and delayed-position feedback on cranes).
 """
 
 from __future__ import annotations

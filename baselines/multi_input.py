@@ -40,14 +40,14 @@ attributes of :class:`crane_envs.modal.ModalModel` (see :class:`ModalModelLike`)
 
 References
 ----------
-.. [VS] J. Vaughan and W. Singhose (Georgia Institute of Technology),
-   multi-input shaping with multi-input vector diagrams: compensating inputs
-   (MI-ZV), B-matrix scaling (eqs. 4-12) and robustness from secondary
-   actuation (MI-ZVD), simulated on a nonlinear mobile tower crane; Secs. II-V.
-.. [SS90] N. C. Singer and W. P. Seering, "Preshaping command inputs to reduce
-   system vibration," ASME J. Dyn. Syst. Meas. Control, 112:76-82, 1990.
-.. [P99] L. Y. Pao, "Multi-input shaping design for vibration reduction,"
-   Automatica, 35:81-89, 1999.
+- [VS] J. Vaughan and W. Singhose (Georgia Institute of Technology),
+  multi-input shaping with multi-input vector diagrams: compensating inputs
+  (MI-ZV), B-matrix scaling (eqs. 4-12) and robustness from secondary
+  actuation (MI-ZVD), simulated on a nonlinear mobile tower crane; Secs. II-V.
+- [SS90] N. C. Singer and W. P. Seering, "Preshaping command inputs to reduce
+  system vibration," ASME J. Dyn. Syst. Meas. Control, 112:76-82, 1990.
+- [P99] L. Y. Pao, "Multi-input shaping design for vibration reduction,"
+  Automatica, 35:81-89, 1999.
 """
 
 from __future__ import annotations

@@ -33,21 +33,21 @@ The shared damping terms are
 
 References
 ----------
-.. [SS90] N. C. Singer and W. P. Seering, "Preshaping command inputs to reduce
-   system vibration," ASME J. Dyn. Syst. Meas. Control, 112:76-82, 1990.
-.. [SSS94] W. Singhose, W. Seering and N. Singer, "Residual vibration reduction
-   using vector diagrams to generate shaped inputs," ASME J. Mech. Des.,
-   116:654-659, 1994.
-.. [SDS96] W. Singhose, S. Derezinski and N. Singer, "Extra-insensitive input
-   shapers for controlling flexible spacecraft," AIAA J. Guid. Control Dyn.,
-   19(2):385-391, 1996.
-.. [SSS96] W. Singhose, W. Seering and N. Singer, "Input shaping for vibration
-   reduction with specified insensitivity to modeling errors," Japan-USA Symp.
-   on Flexible Automation, Boston, 1996.
-.. [SSS97] W. Singhose, N. Singer and W. Seering, "Time-optimal negative input
-   shapers," ASME J. Dyn. Syst. Meas. Control, 119:198-205, 1997.
-.. [SV93] T. Singh and S. R. Vadali, "Robust time-delay control," ASME J. Dyn.
-   Syst. Meas. Control, 115:303-306, 1993.
+- [SS90] N. C. Singer and W. P. Seering, "Preshaping command inputs to reduce
+  system vibration," ASME J. Dyn. Syst. Meas. Control, 112:76-82, 1990.
+- [SSS94] W. Singhose, W. Seering and N. Singer, "Residual vibration reduction
+  using vector diagrams to generate shaped inputs," ASME J. Mech. Des.,
+  116:654-659, 1994.
+- [SDS96] W. Singhose, S. Derezinski and N. Singer, "Extra-insensitive input
+  shapers for controlling flexible spacecraft," AIAA J. Guid. Control Dyn.,
+  19(2):385-391, 1996.
+- [SSS96] W. Singhose, W. Seering and N. Singer, "Input shaping for vibration
+  reduction with specified insensitivity to modeling errors," Japan-USA Symp.
+  on Flexible Automation, Boston, 1996.
+- [SSS97] W. Singhose, N. Singer and W. Seering, "Time-optimal negative input
+  shapers," ASME J. Dyn. Syst. Meas. Control, 119:198-205, 1997.
+- [SV93] T. Singh and S. R. Vadali, "Robust time-delay control," ASME J. Dyn.
+  Syst. Meas. Control, 115:303-306, 1993.
 """
 
 from __future__ import annotations

@@ -93,8 +93,8 @@ class PlanarCraneEnv(CraneEnv):
 
     .. math::
 
-        r = -w_s\\, A_{deg}^2\\, \\Delta t \\;-\\; w_p\\, e\\, \\Delta t
-            \\;-\\; w_e \\lVert a_t - a_{t-1} \\rVert^2
+        r = -w_s\, A_{deg}^2\, \Delta t \;-\; w_p\, e\, \Delta t
+            \;-\; w_e \lVert a_t - a_{t-1} \rVert^2
 
     with :math:`A_{deg}` the swing amplitude in degrees (energy-equivalent;
     the largest mode's for the double pendulum), :math:`e` the final position
