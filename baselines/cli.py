@@ -3,10 +3,11 @@
 ``crane-shaping compare`` (also ``python -m baselines.cli compare``) runs
 the default suite of :func:`baselines.evaluation.default_suite` on the
 cranes of :data:`baselines.evaluation.ENVS` and the learned agents of the
-``crane_shaping.policies`` plugins, shows a progress bar on stderr, prints
-the markdown summary and writes into the output folder ``results.csv``,
-``results.json``, ``summary.md`` and the plots
-(:func:`baselines.comparison.run_comparison`). The choices of ``--env``,
+``crane_shaping.policies`` plugins, shows a progress bar on stderr, writes
+into the output folder ``results.csv``, ``results.json``, ``summary.md``,
+``pareto.csv`` and the plots (:func:`baselines.comparison.run_comparison`) and
+prints a headline: the best policy of each crane, scenario set and drive, one
+line each, then the run time and, last, where the full tables are. The choices of ``--env``,
 ``--policies`` and ``--scenarios`` and their help come from the tables
 (:data:`baselines.evaluation.ENVS`, :data:`baselines.shapers.SHAPER_TABLE`,
 :data:`baselines.evaluation.SCENARIO_SETS`).
@@ -144,8 +145,8 @@ def _add_compare_arguments(parser: argparse.ArgumentParser) -> None:
         type=Path,
         default=Path("results"),
         metavar="DIR",
-        help="output folder for results.csv, results.json, summary.md and the plots "
-        "(default: results)",
+        help="output folder for results.csv, results.json, summary.md, pareto.csv and the "
+        "plots (default: results)",
     )
     parser.add_argument(
         "--agents",
@@ -254,13 +255,17 @@ def _run_compare(args: argparse.Namespace, parser: argparse.ArgumentParser) -> i
         backend=args.backend,
         address=args.address,
     )
-    names = ", ".join(p.name for p in run.files)
-    print(f"wrote {len(run.files)} files into {args.out}/: {names}")
     elapsed = time.perf_counter() - t0
     print(f"total run time: {elapsed:.1f} s ({len(run.result)} episodes)")
     from crane_envs.bench.machine import machine_caption
 
     print(machine_caption())
+    tables = [p.name for p in run.files if p.suffix != ".png"]
+    pngs = [p.name for p in run.files if p.suffix == ".png"]
+    print(
+        f"Full tables in {args.out}/: {', '.join(tables)} (every table: summary.md)"
+        + (f"; plots: {', '.join(pngs)}" if pngs else "")
+    )
     return 0
 
 

@@ -8,10 +8,18 @@ into the output folder:
 ``results.csv``, ``results.json``
     The tidy table (one row per policy, scenario and seed; SI units, rad).
 ``summary.md``
-    The markdown summary (degrees), also printed.
-``traces_<env>.png``, ``robustness_<env>.png``, ``sensitivity_<env>.png``
+    The markdown summary (degrees): every table, the best policy of each set
+    and the Pareto view.
+``pareto.csv``
+    The Pareto view of residual swing against move time per env, scenario
+    set and drive (:mod:`baselines.evaluation.pareto`; degrees, seconds).
+``traces_<env>.png``, ``robustness_<env>.png``, ``sensitivity_<env>.png``, ``pareto_<env>.png``
     The plots of :func:`baselines.plots.write_comparison_plots` (the ``plot``
     extra; skipped with a message without it).
+
+On stdout it prints the headline only (:func:`baselines.evaluation.headline_lines`:
+per env, scenario set and drive, the best policy and its figures, one line each);
+the full tables stay in the files.
 """
 
 from __future__ import annotations
@@ -28,9 +36,12 @@ from baselines.evaluation import (
     PolicySpec,
     Scenario,
     evaluate,
+    headline_lines,
+    pareto_points,
     summary_markdown,
     write_csv,
     write_json,
+    write_pareto_csv,
 )
 
 __all__ = ["ComparisonRun", "comparison_notes", "run_comparison"]
@@ -53,11 +64,14 @@ class ComparisonRun:
         The markdown summary (``summary.md``).
     files : list of Path
         Files written, in order.
+    headline : list of str
+        The short summary printed (:func:`baselines.evaluation.headline_lines`).
     """
 
     result: EvaluationResult
     summary: str
     files: list[Path]
+    headline: list[str]
 
 
 def comparison_notes(
@@ -111,8 +125,10 @@ def run_comparison(
 ) -> ComparisonRun:
     """Evaluate the specs on the scenarios, write the tables, the summary and the plots.
 
-    Prints the summary on stdout once written (and a message on stderr if
-    the plots are skipped for want of matplotlib).
+    Prints the headline on stdout once the files are written (one line per
+    env, scenario set and drive: the best policy, its mean residual swing and
+    move time; a message on stderr if the plots are skipped for want of
+    matplotlib).
 
     Parameters
     ----------
@@ -159,7 +175,7 @@ def run_comparison(
     summary = summary_markdown(result, notes=notes)
     (out / "summary.md").write_text(summary, encoding="utf-8")
     files.append(out / "summary.md")
-    print(summary)
+    files.append(write_pareto_csv(pareto_points(result), out / "pareto.csv"))
     if plots:
         if plotting.has_matplotlib():
             files += plotting.write_comparison_plots(
@@ -171,4 +187,8 @@ def run_comparison(
                 "skipping the plots",
                 file=sys.stderr,
             )
-    return ComparisonRun(result, summary, files)
+    headline = headline_lines(result)
+    print("Best policy per crane, scenario set and drive (lowest mean residual swing):")
+    for line in headline:
+        print(f"- {line}")
+    return ComparisonRun(result, summary, files, headline)

@@ -25,7 +25,11 @@ One module per concern; this package re-exports their public names
     :func:`paired_comparison`, :class:`PairedComparison` (seeded bootstrap),
     :func:`signed_rank_tests` (Wilcoxon, Holm-corrected).
 :mod:`~baselines.evaluation.reports`
-    CSV and JSON writers and reader, :func:`summary_markdown` (degrees).
+    CSV and JSON writers and reader, :func:`summary_markdown` (degrees),
+    :func:`headline_lines` (the short summary).
+:mod:`~baselines.evaluation.pareto`
+    The Pareto view (residual swing against move time): :func:`pareto_front`,
+    :func:`pareto_points`, :func:`write_pareto_csv`.
 
 Every policy is built **once, on the nominal env** (a shaper is always
 designed from the nominal model) and run unchanged on each scenario's plant.
@@ -35,6 +39,14 @@ matplotlib: envs are made inside the functions that run them.
 
 from __future__ import annotations
 
+from baselines.evaluation.pareto import (
+    ParetoPoint,
+    dominates,
+    pareto_front,
+    pareto_markdown,
+    pareto_points,
+    write_pareto_csv,
+)
 from baselines.evaluation.registry import (
     DEFAULT_POLICIES,
     ENV_ALIASES,
@@ -54,6 +66,7 @@ from baselines.evaluation.registry import (
 )
 from baselines.evaluation.reports import (
     best_policy_table,
+    headline_lines,
     read_json,
     summary_markdown,
     write_csv,
@@ -111,6 +124,7 @@ __all__ = [
     "EnvInfo",
     "EvaluationResult",
     "PairedComparison",
+    "ParetoPoint",
     "PolicySpec",
     "PredictPolicy",
     "Rollout",
@@ -124,9 +138,11 @@ __all__ = [
     "default_policies",
     "default_suite",
     "disturbance_scenarios",
+    "dominates",
     "env_name",
     "evaluate",
     "frequency_scenarios",
+    "headline_lines",
     "holm",
     "make_env",
     "mass_scenarios",
@@ -134,6 +150,9 @@ __all__ = [
     "nominal_plant",
     "nominal_scenarios",
     "paired_comparison",
+    "pareto_front",
+    "pareto_markdown",
+    "pareto_points",
     "planar_policy_specs",
     "plugin_policy_specs",
     "policy_specs",
@@ -148,4 +167,5 @@ __all__ = [
     "wind_scenarios",
     "write_csv",
     "write_json",
+    "write_pareto_csv",
 ]

@@ -5,7 +5,9 @@ at full precision, :func:`read_json` reads it back; :func:`summary_markdown`
 reports it per env and scenario set in degrees, with the robustness curve
 (residual swing against the frequency error) and the paired comparisons of
 each policy against the unshaped command
-(:func:`baselines.evaluation.statistics.paired_comparison`).
+(:func:`baselines.evaluation.statistics.paired_comparison`), the best policy of
+each set and the Pareto view (:mod:`baselines.evaluation.pareto`);
+:func:`headline_lines` is the short summary ``crane-shaping compare`` prints.
 """
 
 from __future__ import annotations
@@ -19,6 +21,7 @@ from typing import Any
 
 import numpy as np
 
+from baselines.evaluation.pareto import pareto_markdown, pareto_points
 from baselines.evaluation.scenarios import SCENARIO_SETS, env_name
 from baselines.evaluation.statistics import (
     MIN_PAIRS,
@@ -32,6 +35,7 @@ from baselines.evaluation.table import UNITS, EvaluationResult, mode_columns
 __all__ = [
     "REFERENCE_POLICIES",
     "best_policy_table",
+    "headline_lines",
     "read_json",
     "summary_markdown",
     "write_csv",
@@ -143,7 +147,9 @@ def summary_markdown(
     time (s); the residual swing against the frequency error (the robustness
     curve, with the nominal plant at 0 %); and the paired comparisons of
     each policy against ``baseline`` (mean difference with its bootstrap
-    95 % interval, ratio of means).
+    95 % interval, ratio of means). It ends with the best policy of each set
+    (:func:`best_policy_table`) and the Pareto view of residual swing against
+    move time (:func:`baselines.evaluation.pareto.pareto_markdown`).
 
     Parameters
     ----------
@@ -228,7 +234,44 @@ def summary_markdown(
         if reference is not None and reference != baseline and reference in policies:
             lines += _comparison_table(env_rows, drives, policies, reference, n_boot, seed)
     lines += best_policy_table(result, n_boot, seed)
+    lines += pareto_markdown(pareto_points(result))
     return "\n".join(lines).rstrip() + "\n"
+
+
+def headline_lines(result: EvaluationResult, baseline: str = "unshaped") -> list[str]:
+    """Return the short summary of a table: one line per env, scenario set and drive.
+
+    Each line names the best policy (lowest mean residual swing over the
+    set's episodes), its mean residual swing (deg) and mean move time (s),
+    ``baseline``'s mean residual swing on the same episodes (where it ran)
+    and how many policies are on the Pareto front of residual swing against
+    move time (:mod:`baselines.evaluation.pareto`).
+
+    Parameters
+    ----------
+    result : EvaluationResult
+        The table.
+    baseline : str
+        Policy quoted beside the best one (skipped where absent).
+    """
+    points = pareto_points(result)
+    lines = []
+    keys = list(dict.fromkeys((p.env_id, p.scenario_set, p.drive) for p in points))
+    for env_id, sset, drive in keys:
+        here = [p for p in points if (p.env_id, p.scenario_set, p.drive) == (env_id, sset, drive)]
+        finite = [p for p in here if not math.isnan(p.residual)]
+        if not finite:
+            continue
+        best = min(finite, key=lambda p: (p.residual, p.move_time, p.policy))
+        base = next((p for p in here if p.policy == baseline), None)
+        versus = f" ({baseline} {_fmt(_deg(base.residual))}°)" if base is not None else ""
+        on_front = sum(p.on_front for p in here)
+        lines.append(
+            f"{env_name(env_id)}, {sset}, {drive} drive: best `{best.policy}`, "
+            f"{_fmt(_deg(best.residual))}° mean residual swing{versus}, "
+            f"{best.move_time:.2f} s mean move time; Pareto front {on_front} of {len(here)}"
+        )
+    return lines
 
 
 def _robustness_table(

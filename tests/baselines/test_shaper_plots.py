@@ -82,11 +82,8 @@ def test_comparison_plots_label_the_shapers_from_the_table(monkeypatch, tmp_path
     save = plots.save_figure
 
     def record(fig, path):
-        legends[path.name] = [
-            {t.get_text() for t in ax.get_legend().get_texts()}
-            for ax in fig.axes
-            if ax.get_legend() is not None
-        ]
+        boxes = [ax.get_legend() for ax in fig.axes if ax.get_legend() is not None]
+        legends[path.name] = [{t.get_text() for t in b.get_texts()} for b in boxes + fig.legends]
         return save(fig, path)
 
     monkeypatch.setattr(plots, "save_figure", record)
@@ -95,12 +92,19 @@ def test_comparison_plots_label_the_shapers_from_the_table(monkeypatch, tmp_path
         "traces_planar.png",
         "robustness_planar.png",
         "sensitivity_planar.png",
+        "pareto_planar.png",
     ]
     labels = {"unshaped", SHAPER_TABLE["zv"].label, SHAPER_TABLE["ei2hump"].label}
     assert plots.policy_label("ei2hump") == "EI2HUMP" and plots.policy_label("agent") == "agent"
-    assert legends["traces_planar.png"] == [labels]
+    # one panel of single-input shapers with the reference: one legend, beside it the
+    # note on the log axis' floor (the traces reach it)
+    (traces,) = legends["traces_planar.png"]
+    assert traces - labels == {"under 0.001°: drawn on this line"}
     assert legends["robustness_planar.png"] == [labels]
     (sensitivity,) = legends["sensitivity_planar.png"]
-    assert {"ZV", "EI2HUMP", "tolerance", "simulated, ideal drive"} <= sensitivity
+    assert {"ZV", "EI2HUMP", "EI tolerance 0.5 %", "plants tested: -20, +20 %"} <= sensitivity
+    assert "simulated, ideal drive (shaper's marker)" in sensitivity
+    (pareto,) = legends["pareto_planar.png"]
+    assert labels <= pareto and "open: dominated" in pareto
     for path in written:
         assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

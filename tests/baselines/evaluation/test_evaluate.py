@@ -123,11 +123,16 @@ def test_same_command_twice_gives_identical_files(reduced):
         assert (first / name).read_bytes() == (second / name).read_bytes()
 
 
-def test_comparison_prints_the_table_the_folder_and_the_run_time(tmp_path, capsys):
+def test_comparison_prints_a_headline_the_folder_and_the_run_time(tmp_path, capsys):
     out = _run(tmp_path, "printed", "--no-plots")
     printed = capsys.readouterr().out
-    assert (out / "summary.md").read_text() in printed
-    assert str(out) in printed
+    # the headline, one line per crane, scenario set and drive; the tables stay in the files
+    assert "| policy |" not in printed
+    assert "| policy |" in (out / "summary.md").read_text()
+    headline = [ln for ln in printed.splitlines() if ln.startswith("- PlanarCrane-v0, ")]
+    assert headline and all("best `" in ln for ln in headline)
+    assert len(printed.splitlines()) < 40
+    assert printed.rstrip().splitlines()[-1].startswith(f"Full tables in {out}/")
     assert "total run time:" in printed
 
 
