@@ -155,7 +155,7 @@ def _add_compare_arguments(parser: argparse.ArgumentParser) -> None:
         type=Path,
         help="learned agents' run folders (agents.train) to compare, repeatable "
         "(default: the shipped agents in agents/models, if the train extra is installed); "
-        "SB3 archives may carry pickled objects: trusted folders only",
+        "loaded without unpickling (a folder whose statistics are a pickle is refused)",
     )
     parser.add_argument(
         "--no-agents", action="store_true", help="compare the analytical policies only"
