@@ -1332,6 +1332,29 @@ _DASHED = {"linestyle": "--"}
 _DOTTED = {"linestyle": ":", "linewidth": 2.0}
 
 
+def _legends_outside(fig: Figure) -> Figure:
+    """Move every axes' legend to the right of its panel, where it covers no data; return ``fig``.
+
+    The paper's figures are stacked panels of time responses whose curves fill
+    the panel: matplotlib's "best" place still covers some of them.
+    """
+    for ax in fig.axes:
+        legend = ax.get_legend()
+        if legend is None:
+            continue
+        title = legend.get_title().get_text() or None
+        ax.legend(
+            handles=list(legend.legend_handles),
+            labels=[t.get_text() for t in legend.get_texts()],
+            title=title,
+            loc="upper left",
+            bbox_to_anchor=(1.02, 1.0),
+            borderaxespad=0.0,
+            fontsize="small",
+        )
+    return fig
+
+
 def figure_shaping_process(omega: float, zeta: float, dt: float) -> Figure:
     """Seed Fig. 1: a step reference, a ZV shaper and the shaped command.
 
@@ -1362,7 +1385,7 @@ def figure_shaping_process(omega: float, zeta: float, dt: float) -> Figure:
     axes[0].set_title("reference command")
     axes[1].set_title("* input shaper")
     axes[2].set_title("= shaped command")
-    return fig
+    return _legends_outside(fig)
 
 
 def figure_vector_diagrams(sequence_a: Shaper, sequence_b: Shaper, omega: float) -> Figure:
@@ -1381,7 +1404,7 @@ def figure_vector_diagrams(sequence_a: Shaper, sequence_b: Shaper, omega: float)
     axes[0].set_title("Figs. 2-3: 0.6 at 0, 0.4 at T/4; resultant")
     plot_vector_diagram(sequence_b, omega, ax=axes[1])
     axes[1].set_title("Sec. II: a third vector opposite A_R")
-    return fig
+    return _legends_outside(fig)
 
 
 def figure_multi_input_vector_diagram(
@@ -1402,7 +1425,7 @@ def figure_multi_input_vector_diagram(
     fig, ax = plt.subplots(figsize=(5.5, 5.5))
     plot_multi_input_vector_diagram(shaper, modal_model, ax=ax)
     ax.set_title(title)
-    return fig
+    return _legends_outside(fig)
 
 
 def _plot_episodes(
@@ -1480,7 +1503,7 @@ def figure_two_mass_mi_zv(unshaped: EpisodeRecord, mi_zv: EpisodeRecord) -> Figu
         scale=1000.0,
         styles=_MI_ZV_DASHED,
     )
-    return fig
+    return _legends_outside(fig)
 
 
 def figure_beam_scaling(traces: Mapping[str, EpisodeRecord], length: float) -> Figure:
@@ -1524,7 +1547,7 @@ def figure_beam_scaling(traces: Mapping[str, EpisodeRecord], length: float) -> F
     _plot_episodes(axes[1], episodes, "x3", "x3 (m)", styles=styles)
     deflection = "spring deflection x3 - e - L0 (mm)"
     _plot_episodes(axes[2], episodes, "deflection", deflection, scale=1000.0, styles=styles)
-    return fig
+    return _legends_outside(fig)
 
 
 def figure_tower_commands(unshaped: EpisodeRecord, mi_zv: EpisodeRecord, drive: str) -> Figure:
@@ -1550,7 +1573,7 @@ def figure_tower_commands(unshaped: EpisodeRecord, mi_zv: EpisodeRecord, drive: 
         _plot_episodes(ax, pair, key, ylabel, commands=commands, scale=scale, styles=_MI_ZV_DASHED)
     axes[0][0].set_title(f"Fig. 11: base (perpendicular to the jib), {drive} drive")
     axes[0][1].set_title("Fig. 11: slewing")
-    return fig
+    return _legends_outside(fig)
 
 
 def figure_tower_responses(unshaped: EpisodeRecord, mi_zv: EpisodeRecord) -> Figure:
@@ -1571,7 +1594,7 @@ def figure_tower_responses(unshaped: EpisodeRecord, mi_zv: EpisodeRecord) -> Fig
         ylabel = f"{title} swing (deg)"
         _plot_episodes(ax, pair, key, ylabel, scale=180.0 / math.pi, styles=_MI_ZV_DASHED)
     axes[0].set_title("Fig. 12: payload responses, l = 1.245 m, r = 0.8 m")
-    return fig
+    return _legends_outside(fig)
 
 
 def figure_mi_zvd_commands(shaper: MultiInputShaper, dt: float, move: EpisodeRecord) -> Figure:
@@ -1599,7 +1622,7 @@ def figure_mi_zvd_commands(shaper: MultiInputShaper, dt: float, move: EpisodeRec
     forces = move.commands
     _plot_input_sum(axes[1], move.step_times, forces["u1"], forces["u2"], labels, "force (N)")
     axes[1].set_title("MI-ZVD forces in the two-mass move")
-    return fig
+    return _legends_outside(fig)
 
 
 def figure_mi_zvd_responses(traces: Mapping[str, EpisodeRecord], title: str) -> Figure:
@@ -1628,4 +1651,4 @@ def figure_mi_zvd_responses(traces: Mapping[str, EpisodeRecord], title: str) -> 
     vibration = "x2 about its rigid-body motion (mm)"
     _plot_episodes(axes[1], episodes, "vibration", vibration, scale=1000.0, styles=sty)
     axes[0].set_title(f"{title}: response of x2")
-    return fig
+    return _legends_outside(fig)
