@@ -195,6 +195,8 @@ _NAMED_STYLES: dict[str, tuple[str, str]] = {
     "um_zv": ("#e377c2", "h"),
     "um_zvd": ("#8c564b", "p"),
     "si": ("#c49c94", "<"),
+    "si_20": ("#0804f9", "d"),
+    "si_40": ("#3c4d03", ">"),
     # multi-input designs
     "mi_zv": ("#e6550d", "^"),
     "mi_zvd": ("#31a354", "v"),
@@ -207,7 +209,9 @@ _NAMED_STYLES: dict[str, tuple[str, str]] = {
     "zvd_lqr": ("#469990", "8"),
 }
 """Colour and marker of each policy the suite names (CIE76 colour difference at least
-20 between any two policies of a crane's default comparison)."""
+20 between any two policies of a crane's default comparison, and no marker twice among
+them; matplotlib has 15 filled markers, so a learned agent's may repeat a shaper's,
+told apart by its colour and dashed line)."""
 
 _LEARNED_STYLES: tuple[tuple[str, str], ...] = (
     ("#a6761d", ">"),

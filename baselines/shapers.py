@@ -1996,6 +1996,9 @@ class ShaperInfo:
 
 
 _EI = {"vtol": DEFAULT_EI_VTOL}
+# SI at two widths of the band (the comparison's Pareto view: robustness bought with time),
+# under the same vtol as the EI family
+_SI = {f"si_{w}": {"vtol": DEFAULT_EI_VTOL, "insensitivity": 2 * w / 100} for w in (20, 40)}
 
 _TABLE: dict[str, ShaperInfo] = {
     info.name: info
@@ -2028,6 +2031,14 @@ _TABLE: dict[str, ShaperInfo] = {
         ShaperInfo("si", si, "SI", "the shortest positive shaper under vtol over a given band "
                    "around the design frequency (a linear program) [SSS96]", method="solved",
                    compared=False),
+        ShaperInfo("si_20", si, "SI ±20 %", "specified insensitivity: the shortest positive "
+                   "shaper under vtol (the comparison's EI tolerance) over ±20 % of the design "
+                   "frequency (insensitivity 0.4) [SSS96]", method="solved",
+                   parameters=_SI["si_20"]),
+        ShaperInfo("si_40", si, "SI ±40 %", "specified insensitivity: the shortest positive "
+                   "shaper under vtol (the comparison's EI tolerance) over ±40 % of the design "
+                   "frequency (insensitivity 0.8) [SSS96]", method="solved",
+                   parameters=_SI["si_40"]),
         ShaperInfo("mi_zv", "baselines.multi_input:mi_zv", "MI-ZV", "multi-input ZV: the "
                    "primary input unshaped, a secondary input cancels its vibration (the paper's "
                    "Sec. IV)", inputs="multi"),

@@ -91,9 +91,11 @@ def test_styles_are_deterministic_and_carry_the_family():
 def test_family_panels_hold_at_most_six_lines_with_the_reference_in_each():
     names = list(ev.default_policies(ev.PLANAR_ID)) + SHIPPED_AGENTS
     panels = plots.family_panels(names)
+    single = sum(plots.policy_family(n) == "single-input shapers" for n in names)
+    parts = -(-single // 5)  # five shapers and the reference per panel
+    assert parts >= 2
     assert [t for t, _ in panels] == [
-        "single-input shapers (1 of 2)",
-        "single-input shapers (2 of 2)",
+        *(f"single-input shapers ({i} of {parts})" for i in range(1, parts + 1)),
         "feedback",
         "learned",
     ]
