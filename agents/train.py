@@ -311,8 +311,6 @@ def _vecnormalize_beside(checkpoint: Path) -> Path | None:
     Those of a checkpoint (SB3's ``model_vecnormalize_N_steps.pkl``) first,
     then the folder's ``normalization.npz``, then its ``vecnormalize.pkl``.
     """
-    from agents.archive import NORMALIZATION
-
     stem = checkpoint.stem  # model_1024_steps
     prefix, _, rest = stem.partition("_")
     candidate = checkpoint.with_name(f"{prefix}_vecnormalize_{rest}.pkl")
@@ -359,7 +357,8 @@ def load_agent(run_dir: str | Path, env: Any = None, *, trusted: bool = False) -
     agents.archive.UnsafeArchiveError
         Without ``trusted``, for a folder whose statistics exist only as a pickle.
     FileNotFoundError
-        For a folder without ``config.yml`` or ``model.zip``.
+        For a folder without ``config.yml`` or ``model.zip``, or without the
+        statistics of a model trained on normalized observations.
     """
     import yaml
 
@@ -398,6 +397,11 @@ def load_agent(run_dir: str | Path, env: Any = None, *, trusted: bool = False) -
             spaces.close()
     if stats is None and safe_stats.is_file():
         stats = NormalizationStats.load(safe_stats)
+    if stats is None and config.get("normalize"):
+        raise FileNotFoundError(
+            f"run_dir {str(run)!r} was trained on normalized observations (normalize: true) "
+            f"but has no {NORMALIZATION}: its actions would be wrong without it"
+        )
     return policy_from_model(model, config, stats, env)
 
 

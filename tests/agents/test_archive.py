@@ -185,3 +185,16 @@ def test_convert_run_writes_the_numpy_statistics_of_a_trusted_pickle(tmp_path):
     np.testing.assert_array_equal(NormalizationStats.load(written).obs_var, venv.obs_rms.var)
     assert convert_run(tmp_path / "missing") is None
     assert os.path.exists(tmp_path / "vecnormalize.pkl")  # left in place
+
+
+def test_a_normalized_run_without_its_statistics_is_refused(tmp_path):
+    pytest.importorskip("stable_baselines3")
+    from agents import train as T
+
+    run = tmp_path / "bare"
+    shutil.copytree(MODELS / "planar-ppo-residual", run)
+    (run / NORMALIZATION).unlink()
+    with pytest.raises(FileNotFoundError, match="normalize: true"):
+        T.load_agent(run)
+    with pytest.raises(FileNotFoundError, match=r"has no config\.yml"):
+        T.load_agent(tmp_path)
