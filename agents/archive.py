@@ -47,12 +47,6 @@ NORMALIZATION = "normalization.npz"
 PICKLED_NORMALIZATION = "vecnormalize.pkl"
 """SB3's pickled ``VecNormalize`` (written by earlier versions; loaded only when trusted)."""
 
-# config keys that are not arguments of the SB3 algorithm
-_NOT_ALGO_KEYS = (
-    "n_timesteps", "n_envs", "env_kwargs", "randomize", "normalize", "residual", "vec_env",
-    "algo", "env_id", "seed", "threads", "policy",
-)  # fmt: skip
-
 
 class UnsafeArchiveError(ValueError):
     """A run folder can be loaded only by unpickling: pass ``trusted=True`` if you trust it."""
@@ -180,7 +174,13 @@ class NormalizationStats:
         )
 
 
-def load_model(path: str | Path, algorithm: Any, config: Mapping[str, Any], spaces_env: Any) -> Any:
+def load_model(
+    path: str | Path,
+    algorithm: Any,
+    policy: str,
+    algo_kwargs: Mapping[str, Any],
+    spaces_env: Any,
+) -> Any:
     """Rebuild an SB3 model from its config and load its weights without unpickling.
 
     Parameters
@@ -188,10 +188,10 @@ def load_model(path: str | Path, algorithm: Any, config: Mapping[str, Any], spac
     path : path
         The SB3 archive (``model.zip``).
     algorithm : type
-        The SB3 algorithm class (``stable_baselines3.PPO``, ...) of ``config["algo"]``.
-    config : mapping
-        The run's resolved ``config.yml`` (``algo``, ``policy``, the
-        algorithm's hyperparameters).
+        The SB3 algorithm class (``stable_baselines3.PPO``, ...) of the run.
+    policy, algo_kwargs : str, mapping
+        The policy and the algorithm's keyword arguments as the run's
+        ``config.yml`` gives them (:func:`agents.train.algo_arguments`).
     spaces_env : gymnasium.Env
         An env with the observation and action spaces the model was trained
         on (only its spaces are read).
@@ -208,25 +208,26 @@ def load_model(path: str | Path, algorithm: Any, config: Mapping[str, Any], spac
     ValueError
         For weights that do not fit the policy the config describes.
     """
+    from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
     from stable_baselines3.common.save_util import load_from_zip_file
 
-    algo = config.get("algo")
     # load_data=False: the cloudpickled "data" entry is never read; the .pth entries go
     # through torch.load(..., weights_only=True)
     _, params, _ = load_from_zip_file(str(path), load_data=False, device="cpu")
-    kwargs = {k: v for k, v in config.items() if k not in _NOT_ALGO_KEYS}
-    if algo in ("sac", "td3"):
+    kwargs = dict(algo_kwargs)
+    if issubclass(algorithm, OffPolicyAlgorithm):
         kwargs["buffer_size"] = 1
     with warnings.catch_warnings():
         # one env instead of the run's n_envs: PPO's warning on the rollout buffer's size
         # concerns training, not the loaded policy
         warnings.filterwarnings("ignore", message="You have specified a mini-batch size")
-        model = algorithm(config.get("policy", "MlpPolicy"), spaces_env, device="cpu", **kwargs)
+        model = algorithm(policy, spaces_env, device="cpu", **kwargs)
     try:
         model.set_parameters(params, exact_match=True, device="cpu")
     except (RuntimeError, ValueError, KeyError) as exc:
         raise ValueError(
-            f"the weights of {path} do not fit the {algo} policy its config.yml describes: {exc}"
+            f"the weights of {path} do not fit the {algorithm.__name__} policy its config.yml "
+            f"describes: {exc}"
         ) from exc
     return model
 

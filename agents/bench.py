@@ -111,7 +111,7 @@ def ppo_timing(
     from stable_baselines3.common.monitor import Monitor
     from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
 
-    from agents.train import RUN_KEYS, env_kwargs_from_config, make_env, require_train_extra
+    from agents.train import algo_arguments, env_kwargs_from_config, make_env, require_train_extra
     from agents.vec_env import make_native_vec_env
 
     _, torch = require_train_extra()
@@ -132,8 +132,7 @@ def ppo_timing(
         )
     if config.get("normalize", False):
         vec = VecNormalize(vec, gamma=float(config.get("gamma", 0.99)))
-    algo_kwargs = {k: v for k, v in config.items() if k not in RUN_KEYS}
-    policy = algo_kwargs.pop("policy", "MlpPolicy")
+    policy, algo_kwargs = algo_arguments(config)
     model = PPO(policy, vec, seed=seed, verbose=0, device="cpu", **algo_kwargs)
     steps = rollouts * n_envs * int(config["n_steps"])
     updates = [0.0]

@@ -53,6 +53,7 @@ __all__ = [
     "Agent",
     "TrainResult",
     "add_pairs_option",
+    "algo_arguments",
     "env_kwargs_from_config",
     "evaluate_model",
     "load_agent",
@@ -71,6 +72,20 @@ __all__ = [
 HYPERPARAMS = Path(__file__).parent / "hyperparams"
 RUN_KEYS = ("n_timesteps", "n_envs", "env_kwargs", "randomize", "normalize", "residual", "vec_env")
 """Config keys that belong to the run, not to the SB3 algorithm."""
+
+_RESOLVED_KEYS = ("algo", "env_id", "seed", "threads")
+# the keys train() adds to a run's config.yml beside the config's own
+
+
+def algo_arguments(config: Mapping[str, Any]) -> tuple[str, dict[str, Any]]:
+    """Return a config's SB3 policy and the keyword arguments of its algorithm.
+
+    Every key but the run's (:data:`RUN_KEYS`), those a saved ``config.yml``
+    adds (``algo``, ``env_id``, ``seed``, ``threads``) and ``policy``
+    (default ``"MlpPolicy"``) goes to the algorithm.
+    """
+    kwargs = {k: v for k, v in config.items() if k not in RUN_KEYS + _RESOLVED_KEYS}
+    return str(kwargs.pop("policy", "MlpPolicy")), kwargs
 
 
 def require_train_extra(what: str = "training") -> tuple[Any, Any]:
@@ -392,7 +407,9 @@ def load_agent(run_dir: str | Path, env: Any = None, *, trusted: bool = False) -
             )
         spaces = _spaces_env(config)
         try:
-            model = load_model(run / "model.zip", algorithms[config["algo"]], config, spaces)
+            model = load_model(
+                run / "model.zip", algorithms[config["algo"]], *algo_arguments(config), spaces
+            )
         finally:
             spaces.close()
     if stats is None and safe_stats.is_file():
@@ -636,8 +653,7 @@ def train(
         else:
             normalizer = VecNormalize(vec_env, gamma=float(config.get("gamma", 0.99)))
         vec_env = normalizer
-    algo_kwargs = {k: v for k, v in config.items() if k not in RUN_KEYS}
-    policy = algo_kwargs.pop("policy", "MlpPolicy")
+    policy, algo_kwargs = algo_arguments(config)
     cls = algorithms[algo]
     if resume is not None:
         model = cls.load(str(resume), env=vec_env, tensorboard_log=str(run_dir / "tb"))
