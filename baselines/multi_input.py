@@ -648,19 +648,24 @@ def scale_by_input_gains(
     return MultiInputShaper(out)
 
 
+def _mode_argument(modal_model: ModalModelLike, m: int) -> str | int:
+    """Return mode ``m`` as a ``mode=`` argument: its name if the model names it."""
+    names = tuple(getattr(modal_model, "mode_names", ()) or ())  # optional in ModalModelLike
+    return names[m] if m < len(names) else m
+
+
 def _mode_label(modal_model: ModalModelLike, m: int) -> str:
-    names = tuple(getattr(modal_model, "mode_names", ()) or ())
-    return f"{m} ({names[m]!r})" if m < len(names) else str(m)
+    name = _mode_argument(modal_model, m)
+    return f"{m} ({name!r})" if isinstance(name, str) else str(m)
 
 
 def _modes_both_excite(modal_model: ModalModelLike, p: int, s: int) -> str:
     """Return the hint of a zero-gain error: the modes both inputs drive, as ``mode=``."""
     gains = np.asarray(modal_model.input_gains, dtype=float)
-    names = tuple(getattr(modal_model, "mode_names", ()) or ())
     both = [m for m in range(gains.shape[0]) if gains[m, p] != 0.0 and gains[m, s] != 0.0]
     if not both:
         return "; no mode is driven by both inputs"
-    choices = ", ".join(f"mode={names[m]!r}" if m < len(names) else f"mode={m}" for m in both)
+    choices = ", ".join(f"mode={_mode_argument(modal_model, m)!r}" for m in both)
     return f"; both inputs drive {choices}: pass it"
 
 
