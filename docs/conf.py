@@ -48,39 +48,26 @@ extensions = [
     "sphinx.ext.viewcode",
     # MathJax served from the build itself (no CDN: pages render offline)
     "sphinx-mathjax-offline",
+    # the tutorials: docs/gallery/plot_*.py run at every build into docs/tutorials/
+    "sphinx_gallery.gen_gallery",
 ]
 
-_GALLERY = DOCS / "gallery"
 _TUTORIALS = DOCS / "tutorials"
-_HAS_GALLERY = any((_GALLERY / f"README.{ext}").exists() for ext in ("txt", "rst"))
-if _HAS_GALLERY:
-    extensions.append("sphinx_gallery.gen_gallery")
-    sphinx_gallery_conf = {
-        "examples_dirs": "gallery",
-        "gallery_dirs": "tutorials",
-        "filename_pattern": r"/plot_",
-        "image_scrapers": ("matplotlib",),
-        "abort_on_example_error": True,
-        "download_all_examples": False,
-        "remove_config_comments": True,
-        "show_memory": False,
-        "within_subsection_order": "FileNameSortKey",
-        # the execution-times pages load jQuery and DataTables from CDNs: none offline
-        "write_computation_times": False,
-    }
-    for _stale in (DOCS / "sg_execution_times.rst", _TUTORIALS / "sg_execution_times.rst"):
-        _stale.unlink(missing_ok=True)
-    _stub = _TUTORIALS / "index.md"
-    if _stub.exists():  # left by a build without a gallery
-        _stub.unlink()
-else:
-    # no tutorials written yet: a stub keeps the landing page's toctree whole
-    _TUTORIALS.mkdir(exist_ok=True)
-    (_TUTORIALS / "index.md").write_text(
-        "# Tutorials\n\nThe tutorials are built from `docs/gallery/plot_*.py` "
-        "(sphinx-gallery); none are there yet.\n",
-        encoding="utf-8",
-    )
+sphinx_gallery_conf = {
+    "examples_dirs": "gallery",
+    "gallery_dirs": "tutorials",
+    "filename_pattern": r"/plot_",
+    "image_scrapers": ("matplotlib",),
+    "abort_on_example_error": True,
+    "download_all_examples": False,
+    "remove_config_comments": True,
+    "show_memory": False,
+    "within_subsection_order": "FileNameSortKey",
+    # the execution-times pages load jQuery and DataTables from CDNs: none offline
+    "write_computation_times": False,
+}
+for _stale in (DOCS / "sg_execution_times.rst", _TUTORIALS / "sg_execution_times.rst"):
+    _stale.unlink(missing_ok=True)
 
 source_suffix = {".rst": "restructuredtext", ".md": "markdown"}
 root_doc = "index"
