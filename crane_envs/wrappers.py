@@ -19,7 +19,14 @@ from crane_envs.checks import interval
 
 __all__ = ["RANDOMIZABLE", "DomainRandomization"]
 
-RANDOMIZABLE = ("frequency_error", "cable_length", "payload_mass", "damping_ratio")
+RANDOMIZABLE = (
+    "frequency_error",
+    "cable_length",
+    "payload_mass",
+    "damping_ratio",
+    "wind_speed",
+    "wind_direction",
+)
 """Parameters the wrapper can draw (``frequency_error`` sets the cable length)."""
 
 
@@ -35,8 +42,10 @@ class DomainRandomization(gym.Env):
         ``frequency_error`` (fraction, e.g. ``(-0.2, 0.2)``: the cable length is
         set to :math:`l_0 / (1 + e)^2`, so :math:`\sqrt{g/l}` is
         :math:`(1 + e)` times the nominal), ``cable_length`` (m),
-        ``payload_mass`` (kg), ``damping_ratio``. ``frequency_error`` and
-        ``cable_length`` exclude each other.
+        ``payload_mass`` (kg), ``damping_ratio``, ``wind_speed`` (the mean
+        wind, m/s) and ``wind_direction`` (rad; the env's ``turbulence``, if
+        any, is drawn per episode about that mean as always).
+        ``frequency_error`` and ``cable_length`` exclude each other.
     **env_kwargs
         The nominal configuration (``cable_length`` here is :math:`l_0`).
 

@@ -360,6 +360,14 @@ class CraneEnv(gym.Env):
         """
         self._references: list[RawReference] = []
         self._targets: list[float] = []
+        self.move_options: dict[str, float] = {}
+        """The ``reset`` options that give the current episode's move again (set at reset).
+
+        ``env.reset(options=env.unwrapped.move_options)`` repeats the move (on
+        whatever plant and initial swing the env draws; the crane envs set
+        it, the spring models leave it empty); the residual training
+        gives every crane of a vector env the same move this way.
+        """
         self._time = 0.0
         self._steps = 0
         self._ref_time = -1.0

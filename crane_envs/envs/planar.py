@@ -296,6 +296,7 @@ class PlanarCraneEnv(CraneEnv):
                 )
                 dh = min(max(dh, lo - cfg.cable_length), hi - cfg.cable_length)
         x0 = -0.5 * d
+        self.move_options = {"distance": d, "hoist_distance": dh} if cfg.hoist else {"distance": d}
         self.model = PlanarCraneModel(cfg, x0, options.get("swing"))
         self._after_physics()
         specs = cfg.drive_specs
@@ -434,6 +435,7 @@ class PlanarCraneVectorEnv(CraneVectorEnv):
     """
 
     env_class = PlanarCraneEnv
+    env_id = "crane_envs/PlanarCrane-v0"
 
     def _make_physics(self) -> PlanarCraneBatch:
         n = self.num_envs
@@ -470,7 +472,7 @@ class PlanarCraneVectorEnv(CraneVectorEnv):
         for i, length in enumerate(lengths):
             cache = self._modal_cache[i]
             if cache is None or cache[0] != length:
-                mm, shapes = modal_decomposition(self.config, length)
+                mm, shapes = modal_decomposition(self._crane(i).config, length)
                 cache = (length, mm, np.linalg.inv(shapes))
                 self._modal_cache[i] = cache
             out[:, i] = mode_amplitudes(cache[1], cache[2], [a0[i], a1[i]], [r0[i], r1[i]])

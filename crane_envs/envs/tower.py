@@ -385,6 +385,10 @@ class TowerCraneEnv(CraneEnv):
         dr = min(max(dr, rlo - cfg.trolley_radius), rhi - cfg.trolley_radius)
         dl = min(max(dl, llo - cfg.cable_length), lhi - cfg.cable_length)
         start = (-0.5 * dist * ux, -0.5 * dist * uy)
+        self.move_options = {"base_distance": dist, "base_direction": angle, "slew_distance": slew}
+        for key, value in (("trolley_distance", dr), ("hoist_distance", dl)):
+            if value != 0.0:
+                self.move_options[key] = value
         self.model = TowerCraneModel(cfg, start, options.get("swing"))
         moves = {"base_x": dist * ux, "base_y": dist * uy, "slew": slew, "trolley": dr, "hoist": dl}
         self._references = [
@@ -517,6 +521,7 @@ class TowerCraneVectorEnv(CraneVectorEnv):
     """
 
     env_class = TowerCraneEnv
+    env_id = "crane_envs/TowerCrane-v0"
 
     def _make_physics(self) -> TowerCraneBatch:
         n = self.num_envs

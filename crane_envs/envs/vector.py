@@ -1,5 +1,10 @@
 """Native vector envs: ``num_envs`` cranes of one configuration stepped at once.
 
+With ``randomize`` (domain randomization) the cranes differ in their plant:
+each draws its cable length, payload mass, damping ratio and wind per
+episode from its own seed, as :class:`~crane_envs.wrappers.DomainRandomization`
+does for a single env, and the batched physics holds every crane's own.
+
 :class:`CraneVectorEnv` runs the template step of :class:`~crane_envs.envs.base.CraneEnv`
 over ``num_envs`` cranes with numpy arrays, on a batched physics model
 (:class:`~crane_envs.physics.planar.PlanarCraneBatch`,
@@ -97,8 +102,20 @@ class CraneVectorEnv(VectorEnv):
     max_episode_steps : int or None
         Accepted for ``gymnasium.make_vec`` and ignored: the envs truncate
         themselves after ``episode_duration`` seconds.
+    randomize : mapping of str to (float, float), optional
+        Domain randomization: each crane draws its plant at every reset from
+        these uniform ranges, from its own seed, exactly as
+        :class:`~crane_envs.wrappers.DomainRandomization` (the names of
+        :data:`~crane_envs.wrappers.RANDOMIZABLE`: ``frequency_error``,
+        ``cable_length``, ``payload_mass``, ``damping_ratio``, ``wind_speed``,
+        ``wind_direction``; see there). The batched physics holds each
+        crane's own cable length, payload mass, damping ratio and wind. Crane
+        ``i`` reset with seed ``s + i`` then follows
+        ``DomainRandomization(env_id, randomize, **kwargs)`` reset with seed
+        ``s + i``, and each reset's info holds its ``plant``.
     **kwargs
-        The single env's arguments (see its env card); checked by it.
+        The single env's arguments (see its env card); checked by it. With
+        ``randomize`` they are the nominal plant's.
     """
 
     metadata: ClassVar[dict[str, Any]] = {  # type: ignore[misc]
@@ -106,15 +123,33 @@ class CraneVectorEnv(VectorEnv):
         "render_modes": [],
     }
     env_class: ClassVar[type[CraneEnv]]
+    env_id: ClassVar[str]
+    """The registered id of :attr:`env_class` (what domain randomization rebuilds)."""
 
-    def __init__(self, num_envs: int = 1, max_episode_steps: int | None = None, **kwargs: Any):
+    def __init__(
+        self,
+        num_envs: int = 1,
+        max_episode_steps: int | None = None,
+        randomize: Any = None,
+        **kwargs: Any,
+    ):
         n = _num_envs(num_envs)
         if kwargs.get("render_mode") is not None:
             raise ValueError("render_mode must be None for a native vector env (render one env)")
         kwargs.pop("render_mode", None)
-        self.envs: list[Any] = [self.env_class(**kwargs) for _ in range(n)]
+        self.randomize: dict[str, tuple[float, float]] | None = None
+        """The domain randomization's ranges (None: every crane is the nominal plant)."""
+        if randomize:
+            from crane_envs.wrappers import DomainRandomization
+
+            self.envs: list[Any] = [
+                DomainRandomization(self.env_id, randomize, **kwargs) for _ in range(n)
+            ]
+            self.randomize = dict(self.envs[0].ranges)
+        else:
+            self.envs = [self.env_class(**kwargs) for _ in range(n)]
         """One single env per crane: draws its episodes and computes their metrics."""
-        e0 = self.envs[0]
+        e0 = self._crane(0)
         self.num_envs = n
         self.single_observation_space = e0.observation_space
         self.single_action_space = e0.action_space
@@ -204,9 +239,18 @@ class CraneVectorEnv(VectorEnv):
             env = self.envs[i]
             o, info = env.reset(seed=seed, options=options)
             obs[i] = o
-            self._load(i, env)
+            self._load(i, self._crane(i))
             infos = self._add_info(infos, info, i)
         return infos
+
+    def position_error(self) -> _FloatArray:
+        """Each crane's distance from its move's target now (m), as the single env's."""
+        return np.asarray(self._position_error(), dtype=float)
+
+    def _crane(self, i: int) -> Any:
+        """Crane ``i``'s single env as it is now (with randomization, the current plant's)."""
+        env = self.envs[i]
+        return env.env if self.randomize else env
 
     def _load(self, i: int, env: Any) -> None:
         """Copy crane ``i``'s fresh episode from its single env."""
@@ -384,7 +428,7 @@ class CraneVectorEnv(VectorEnv):
         ended = terminated | truncated
         if some_reset:
             for i in reset_ids:  # the step of a crane being reset is discarded
-                self._load(i, self.envs[i])
+                self._load(i, self._crane(i))
             obs[reset_ids] = reset_obs
             stepped = ~resetting
             reward = np.where(resetting, 0.0, reward)

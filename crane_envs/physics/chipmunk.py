@@ -281,6 +281,18 @@ class RawSpace:
         for i, (x, y) in zip(ids.tolist(), np.asarray(p).reshape(-1, 2).tolist(), strict=True):
             _cp.cpBodySetPosition(self._bodies[i], (x, y))
 
+    def set_mass(self, index: int, mass: float, moment: float) -> None:
+        """Give body ``index`` the mass ``mass`` (kg) and moment ``moment`` (kg m^2).
+
+        Through ``cpBodySetMass`` / ``cpBodySetMoment`` (which also set the
+        inverses the solver uses), as ``cpBodyInit`` would have; kept for pickling.
+        """
+        body = self._bodies[index]
+        _cp.cpBodySetMass(body, float(mass))
+        _cp.cpBodySetMoment(body, float(moment))
+        self._args[0][index] = float(mass)
+        self._args[1][index] = float(moment)
+
     # ---------------------------------------------------------------- pickling
     def __getstate__(self) -> dict[str, Any]:
         """Pickle the bodies' and joints' state (the memory is rebuilt on restore)."""

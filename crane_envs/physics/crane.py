@@ -16,6 +16,7 @@ from dataclasses import dataclass
 from typing import Any, ClassVar, Generic, TypeVar, overload
 
 import numpy as np
+import pymunk
 from numpy.typing import NDArray
 
 from crane_envs.checks import (
@@ -154,6 +155,14 @@ class CraneBatch(Generic[C]):
         if self.n < 1:
             raise ValueError(f"n must be >= 1, got {n!r}")
         self.dt = config.physics_dt
+        self.damping_ratio = np.full(self.n, float(config.damping_ratio))
+        """Each crane's damping ratio of the swing (1).
+
+        The configuration's, unless :meth:`load` copied a crane of another
+        configuration (a domain-randomized plant).
+        """
+        self.payload_mass = np.full(self.n, float(config.payload_mass))
+        """Each crane's payload mass (kg), as :attr:`damping_ratio`."""
         wind = config.wind
         self.drag_per_mass = np.full(
             self.n, 0.0 if wind.calm else wind.drag_factor / config.payload_mass
@@ -229,6 +238,18 @@ class CraneBatch(Generic[C]):
             return np.zeros((self.n, self.WIND_AXES))
         last = self.wind_samples.shape[1] - 1
         return self.wind_samples[np.arange(self.n), np.minimum(self.wind_index, last)]
+
+    def _load_plant(self, i: int, other: CraneBatch[Any], j: int, payload: int) -> None:
+        """Give crane ``i`` the damping ratio and payload mass of crane ``j`` of ``other``.
+
+        ``payload`` is crane ``i``'s payload body in :attr:`space`; its mass
+        (and moment, of a 5 cm ball as every model's) are set to the other's.
+        """
+        self.damping_ratio[i] = other.damping_ratio[j]
+        mass = float(other.payload_mass[j])
+        if mass != self.payload_mass[i]:
+            self.space.set_mass(payload, mass, pymunk.moment_for_circle(mass, 0.0, 0.05))
+            self.payload_mass[i] = mass
 
     def _load_wind(self, i: int, other: CraneBatch[Any], j: int) -> None:
         """Give crane ``i`` the wind, drag and sample index of crane ``j`` of ``other``."""

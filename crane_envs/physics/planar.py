@@ -427,8 +427,10 @@ def step_cranes(
     force: FloatArray,
     distance: FloatArray,
     n_links: int,
-    neg_masses: tuple[float, float],
-    params: tuple[float, float, float, float, float, float],
+    params: tuple[float, float, float],
+    zetas: FloatArray,
+    payload_masses: FloatArray,
+    fixed_lengths: FloatArray,
     space: int,
     scratch: FloatArray,
     damping: FloatArray,
@@ -444,9 +446,10 @@ def step_cranes(
     second -1 with one drive), ``hoist`` the hoist's input (-1 without);
     ``position``, ``velocity``, ``force`` (shape ``(n_links * n, 2)``) and
     ``distance`` (``(n_links * n,)``) are views of the bodies and joints in
-    Chipmunk's memory, link-major (body ``link * n + i``); ``neg_masses`` the
-    links' masses negated (kg), ``params`` ``(zeta, g, payload_mass,
-    hook_mass, rigging_length, cable_length)``, ``space`` the ``cpSpace``'s
+    Chipmunk's memory, link-major (body ``link * n + i``); ``params``
+    ``(g, hook_mass, rigging_length)`` (shared), ``zetas``, ``payload_masses``
+    and ``fixed_lengths`` each crane's damping ratio, payload mass (kg) and
+    cable length without a hoist (m); ``space`` the ``cpSpace``'s
     address, ``scratch`` a work array of shape ``(5, n, n_substeps)``,
     ``damping`` one of shape ``(n, 4)`` (the double pendulum's damping
     matrices) and ``frame_acc`` receives each trolley's acceleration over the
@@ -458,7 +461,7 @@ def step_cranes(
     linearly within the control step; ``scratch`` then has 6 rows (the last
     receives the trolley's velocity at each substep's start).
     """
-    zeta, g, payload_mass, hook_mass, rigging_length, cable_length = params
+    g, hook_mass, rigging_length = params
     jumps, accels, lengths = scratch[0], scratch[1], scratch[2]
     pj, pa = scratch[3], scratch[4]
     t0, t1 = travel
@@ -473,7 +476,7 @@ def step_cranes(
             for s in range(n_substeps):
                 jumps[i, s] = jumps[i, s] + pj[i, s]
                 accels[i, s] = accels[i, s] + pa[i, s]
-        length = cable_length
+        length = fixed_lengths[i]
         if hoist >= 0:
             k = hoist * n + i
             l_now, r_now = rows[k, POSITION], rows[k, VELOCITY]
@@ -488,8 +491,10 @@ def step_cranes(
                     lengths[i, s - 1] = l_now
             length = rows[k, POSITION]
             lengths[i, n_substeps - 1] = length + rows[k, VELOCITY] * dt
-        if zeta > 0.0 and n_links == 2:
-            c = double_pendulum_damping(length, rigging_length, hook_mass, payload_mass, g, zeta)
+        if zetas[i] > 0.0 and n_links == 2:
+            c = double_pendulum_damping(
+                length, rigging_length, hook_mass, payload_masses[i], g, zetas[i]
+            )
             for q in range(4):
                 damping[i, q] = c[q]
         if drag[i] != 0.0:  # the trolley's velocity at each substep's start (after its jump)
@@ -498,10 +503,12 @@ def step_cranes(
                 v = v + jumps[i, s]
                 scratch[5, i, s] = v
                 v = v + accels[i, s] * dt
-    two_zeta = 2.0 * zeta
-    neg_m0, neg_m1 = neg_masses
     for s in range(n_substeps):
         for i in range(n):
+            zeta = zetas[i]
+            payload_mass = payload_masses[i]
+            neg_m1 = -payload_mass
+            neg_m0 = neg_m1 if n_links == 1 else -hook_mass
             jump = jumps[i, s]
             if jump != 0.0:
                 for link in range(n_links):
@@ -514,7 +521,7 @@ def step_cranes(
                 if n_links == 1:
                     fx, fy = pendulum_damping_force(
                         position[i, 0], position[i, 1], velocity[i, 0], velocity[i, 1],
-                        two_zeta, g, payload_mass,
+                        2.0 * zeta, g, payload_mass,
                     )  # fmt: skip
                     force[i, 0] = neg_m0 * acc + fx
                     force[i, 1] = fy
@@ -631,7 +638,6 @@ class PlanarCraneBatch(CraneBatch[PlanarCraneConfig]):
         self._travel = (travel[0], travel[1] if len(travel) > 1 else -1)
         self._hoist = names.index("hoist") if cfg.hoist else -1
         masses = [cfg.hook_mass, cfg.payload_mass] if self.n_links == 2 else [cfg.payload_mass]
-        self._neg_masses = (-masses[0], -masses[-1])
         self._masses = masses
         body_masses = np.repeat(np.array(masses, dtype=float), self.n)
         moments = [pymunk.moment_for_circle(float(m), 0.0, 0.05) for m in body_masses]
@@ -646,14 +652,7 @@ class PlanarCraneBatch(CraneBatch[PlanarCraneConfig]):
             SOLVER_ITERATIONS[self.n_links],
             np.zeros((len(body_masses), 2)),
         )
-        self._params = (
-            cfg.damping_ratio,
-            cfg.gravity,
-            cfg.payload_mass,
-            cfg.hook_mass,
-            cfg.rigging_length,
-            cfg.cable_length,
-        )
+        self._params = (cfg.gravity, cfg.hook_mass, cfg.rigging_length)
         self._damping = np.zeros((self.n, 4))
         self.frame_acceleration = np.zeros(self.n)
         """Each trolley's acceleration over the last substep (m/s^2)."""
@@ -663,8 +662,7 @@ class PlanarCraneBatch(CraneBatch[PlanarCraneConfig]):
         """Link angular rates (rad/s), as :attr:`angles`."""
         self.amplitude = np.zeros(self.n)
         """Single pendulum: the swing amplitude (rad); zero for the double pendulum."""
-        self._fixed_length = np.full(self.n, cfg.cable_length)
-        self._fixed_length.setflags(write=False)
+        self._fixed_length = np.full(self.n, cfg.cable_length)  # (copied by load)
         self._place_all()
 
     # ------------------------------------------------------------------ state
@@ -755,7 +753,12 @@ class PlanarCraneBatch(CraneBatch[PlanarCraneConfig]):
         self.frame_acceleration[i] = 0.0
 
     def load(self, i: int, other: PlanarCraneBatch, j: int = 0) -> None:
-        """Give crane ``i`` the state of crane ``j`` of ``other`` (a fresh, unstepped crane)."""
+        """Give crane ``i`` the state of crane ``j`` of ``other`` (a fresh, unstepped crane).
+
+        Its plant comes along: cable length, payload mass and damping ratio,
+        so ``other`` may be of a configuration that differs from this batch's
+        in those (a domain-randomized plant); the rest must be the same.
+        """
         sp, osp = self.space, other.space
         for link in range(self.n_links):
             b, ob = link * self.n + i, link * other.n + j
@@ -764,6 +767,8 @@ class PlanarCraneBatch(CraneBatch[PlanarCraneConfig]):
             sp.force[b] = 0.0
             sp.distance[b] = osp.distance[ob]
             sp.impulse[b] = 0.0
+        self._fixed_length[i] = other._fixed_length[j]
+        self._load_plant(i, other, j, (self.n_links - 1) * self.n + i)
         self.drive_batch.copy_crane(i, other.drive_batch, j)
         self._load_wind(i, other, j)
         self.frame_acceleration[i] = other.frame_acceleration[j]
@@ -786,8 +791,10 @@ class PlanarCraneBatch(CraneBatch[PlanarCraneConfig]):
             sp.force,
             sp.distance,
             self.n_links,
-            self._neg_masses,
             self._params,
+            self.damping_ratio,
+            self.payload_mass,
+            self._fixed_length,
             sp.address,
             scratch,
             self._damping,
@@ -826,11 +833,11 @@ class PlanarCraneBatch(CraneBatch[PlanarCraneConfig]):
         rates = self.rates[:, i].tolist()
         length = float(self.cable_length[i])
         if self.n_links == 1:
-            return cfg.payload_mass * (
+            return float(self.payload_mass[i]) * (
                 0.5 * (length * rates[0]) ** 2 + g * length * (1.0 - math.cos(angles[0]))
             )
         l1, l2 = length, cfg.rigging_length
-        m1, m2 = cfg.hook_mass, cfg.payload_mass
+        m1, m2 = cfg.hook_mass, float(self.payload_mass[i])
         t1, t2 = angles
         w1, w2 = rates
         v1x, v1y = l1 * w1 * math.cos(t1), l1 * w1 * math.sin(t1)

@@ -413,7 +413,9 @@ def step_towers(
     v: FloatArray,
     f: FloatArray,
     space: int,
-    params: tuple[float, float, float],
+    g: float,
+    zetas: FloatArray,
+    masses: FloatArray,
     out_of_reach: NDArray[np.bool_],
     fsal: FloatArray,
     scratch: FloatArray,
@@ -428,7 +430,8 @@ def step_towers(
     ``rows`` is the drives' table (input-major over ``INPUTS``: drive ``j``
     of crane ``i`` is row ``j * n + i``); ``p``, ``v``, ``f`` (shape
     ``(n, 2)``) are views of the payloads in Chipmunk's memory; ``space``
-    the ``cpSpace``'s address; ``params`` ``(zeta, g, payload_mass)``;
+    the ``cpSpace``'s address; ``g`` gravity (m/s^2), ``zetas`` and
+    ``masses`` each crane's damping ratio and payload mass (kg);
     ``out_of_reach`` flags the cranes whose swing reached :data:`MAX_SWING`
     (set here; they are no longer integrated); ``fsal`` (``(n, 17)``) the
     state a step hands to the next; ``scratch`` (``(10, n, n_substeps)``)
@@ -445,7 +448,6 @@ def step_towers(
     accelerations alone corrects the last acceleration by the change of the
     tension.
     """
-    zeta, g, mass = params
     last_sample = wind.shape[1] - 1
     drag_limit = DRAG_RELAXATION_LIMIT / dt
     # per crane: 0 live, 1 frozen at the start (out of reach), 2 frozen in this step
@@ -482,6 +484,7 @@ def step_towers(
             j3, j4 = scratch[6, i, sub], scratch[8, i, sub]
             jumped = j0 != 0.0 or j1 != 0.0 or j2 != 0.0 or j3 != 0.0 or j4 != 0.0
             k_d = drag[i]
+            zeta = zetas[i]
             wsx = wsy = wex = wey = 0.0
             if k_d != 0.0:  # the wind at the substep's start and end
                 k = wind_index[i]
@@ -567,7 +570,7 @@ def step_towers(
                 state[i, 15] = 2.0
                 continue
             v[i, 0], v[i, 1] = hx, hy
-            f[i, 0], f[i, 1] = 0.5 * mass * a1x, 0.5 * mass * a1y
+            f[i, 0], f[i, 1] = 0.5 * masses[i] * a1x, 0.5 * masses[i] * a1y
             fsal[i, _ACC], fsal[i, _ACC + 1], fsal[i, _ACC + 2] = a_bx, a_by, a_ps
             fsal[i, _ACC + 3], fsal[i, _ACC + 4] = a_r, a_l
             fsal[i, _LAST_A], fsal[i, _LAST_A + 1] = a1x, a1y
@@ -647,7 +650,6 @@ class TowerCraneBatch(CraneBatch[TowerCraneConfig]):
         self.space = RawSpace(
             [m] * self.n, [moment] * self.n, [], (0.0, 0.0), 10, np.zeros((self.n, 2))
         )
-        self._params = (cfg.damping_ratio, cfg.gravity, m)
         self.out_of_reach = np.zeros(self.n, dtype=bool)
         """Whether each crane's swing reached :data:`MAX_SWING` (it is no longer integrated)."""
         self._fsal = np.zeros((self.n, _N_FSAL))
@@ -693,8 +695,14 @@ class TowerCraneBatch(CraneBatch[TowerCraneConfig]):
         self._fsal[i] = 0.0
 
     def load(self, i: int, other: TowerCraneBatch, j: int = 0) -> None:
-        """Give crane ``i`` the state of crane ``j`` of ``other`` (a fresh, unstepped crane)."""
+        """Give crane ``i`` the state of crane ``j`` of ``other`` (a fresh, unstepped crane).
+
+        Its plant comes along (the cable length is the hoist drive's; payload
+        mass and damping ratio), so ``other`` may be of a configuration that
+        differs from this batch's in those (a domain-randomized plant).
+        """
         sp, osp = self.space, other.space
+        self._load_plant(i, other, j, i)
         sp.set_positions(osp.position[j : j + 1], [i])
         sp.velocity[i] = osp.velocity[j]
         sp.force[i] = 0.0
@@ -728,7 +736,9 @@ class TowerCraneBatch(CraneBatch[TowerCraneConfig]):
             sp.velocity,
             sp.force,
             sp.address,
-            self._params,
+            self.config.gravity,
+            self.damping_ratio,
+            self.payload_mass,
             self.out_of_reach,
             self._fsal,
             scratch,
@@ -757,7 +767,7 @@ class TowerCraneBatch(CraneBatch[TowerCraneConfig]):
             [[-c / ln, -s / ln, 0.0, -1.0 / ln, 0.0], [s / ln, -c / ln, -r / ln, 0.0, 0.0]]
         )
         w = math.sqrt(cfg.gravity / ln)
-        z = cfg.damping_ratio
+        z = float(self.damping_ratio[i])
         return ModalModel([w, w], [z, z], gains, INPUTS, ("radial", "tangential"))
 
 
