@@ -12,11 +12,12 @@ builds them) and once on the native vector env of N cranes through
 :mod:`agents.vec_env` (with ``VecMonitor``), alternating over the rounds in
 one process (each native vector env runs once, untimed, before: the first
 run of a process loads the compiled physics kernels). Both sides get the
-same hyperparameters. The native vector env
-steps the registered env as it is, so both sides train without the
-config's ``randomize`` and ``residual`` blocks (the overrides
-``randomize={} residual=null``, as ``agents.train`` requires for
-``vec_env: native``); ``--hyperparams k=v`` overrides more keys for both.
+same hyperparameters. Both sides train the registered env as it is,
+without the config's ``randomize`` and ``residual`` blocks (the overrides
+``randomize={} residual=null``): this measures the stepping of one plant;
+the residual agents' training time, on the native path with their
+randomized plants, is ``python -m agents.train_time``'s.
+``--hyperparams k=v`` overrides more keys for both.
 Each env and N is timed with two settings of ``batch_size``: the config's
 own (256: at N = 64 a rollout is then 128 or 256 minibatches, where the
 config's 4 envs make 8 or 16), and the config's number of minibatches per
@@ -46,7 +47,7 @@ from crane_envs.extras import entry_point
 __all__ = ["BENCH_OVERRIDES", "bench_config", "config_minibatches", "main", "ppo_timing"]
 
 BENCH_OVERRIDES: dict[str, Any] = {"randomize": {}, "residual": None}
-"""Overrides of every benchmark config: the native vector env takes neither block."""
+"""Overrides of every benchmark config: one plant, full episodes (see the module notes)."""
 
 
 def bench_config(

@@ -185,20 +185,29 @@ class ResidualCommand:
         """Return the learned policy's observation: ``obs``, the base action, ``after``, time since.
 
         The last entry is the time since the base command ended (s; 0 before).
+        ``obs`` may be a batch, shape ``(n, n_obs)``, of cranes that share
+        this base command (the same entries are appended to each row).
         """
         since = self._now - self._end if self._after else 0.0
-        extra = np.concatenate([base, [1.0 if self._after else 0.0, since]])
-        return np.concatenate([np.asarray(obs, dtype=np.float32), extra.astype(np.float32)])
+        extra = np.concatenate([base, [1.0 if self._after else 0.0, since]]).astype(np.float32)
+        o = np.asarray(obs, dtype=np.float32)
+        if o.ndim == 2:
+            return np.concatenate([o, np.broadcast_to(extra, (o.shape[0], extra.size))], axis=1)
+        return np.concatenate([o, extra])
 
     def combine(self, base: NDArray[np.float64], action: Any) -> NDArray[np.float32]:
         """Return the env action: base plus the deadbanded, scaled correction, clipped.
 
         The correction acts only in the window (:attr:`in_window`); otherwise
-        the action is ignored (it may be None).
+        the action is ignored (it may be None). ``action`` may be a batch,
+        shape ``(n, n_actions)``, for cranes sharing this base command (the
+        result then has that shape).
         """
         if not self.in_window:
             return np.clip(base, -1.0, 1.0).astype(np.float32)
-        a = np.clip(np.asarray(action, dtype=np.float64).reshape(self.n_actions), -1.0, 1.0)
+        a = np.asarray(action, dtype=np.float64)
+        shape = (-1, self.n_actions) if a.ndim == 2 else (self.n_actions,)
+        a = np.clip(a.reshape(shape), -1.0, 1.0)
         correction = self.scale * a
         correction[np.abs(correction) < self.deadband] = 0.0
         return np.clip(base + correction, -1.0, 1.0).astype(np.float32)
@@ -320,6 +329,7 @@ class ResidualShaping(gym.Wrapper):
         if not self._done:
             env_action = self.command.combine(self._base, action)
             self._obs, _, terminated, truncated, info = self.env.step(env_action)
+            self._last_info = info  # what _advance starts from (the crane may be still now)
             reward += w["effort"] * info["reward_terms"]["effort"]
             self._base = self.command.base_action(self._obs, False)
             if not (terminated or truncated) and not self.command.in_window:

@@ -7,8 +7,13 @@ Command line::
 
 Hyperparameters come from ``agents/hyperparams/<algo>.yml`` (``yaml.safe_load``),
 the env's block over the ``default`` block, then ``--hyperparams k=v``
-overrides. ``randomize`` in the config trains on a band of plants
-(:class:`crane_envs.wrappers.DomainRandomization`); ``normalize`` wraps the
+overrides. The crane envs train on their native vector env by default
+(``n_envs`` cranes in one physics batch, :mod:`agents.vec_env`;
+``vec_env: dummy`` in the config gives SB3's ``DummyVecEnv`` of single envs).
+``randomize`` in the config trains on a band of plants, each crane drawing its
+own per episode (:class:`crane_envs.wrappers.DomainRandomization`), and
+``residual`` on the correction windows of a baseline
+(:mod:`agents.residual`); ``normalize`` wraps the
 training envs in SB3's ``VecNormalize`` and saves its statistics as
 ``normalization.npz`` (:func:`load_agent` applies them). Each run writes into its
 folder: ``model.zip``, the resolved ``config.yml``, the exact ``command.txt``,
@@ -54,6 +59,7 @@ __all__ = [
     "TrainResult",
     "add_pairs_option",
     "algo_arguments",
+    "default_vec_env",
     "env_kwargs_from_config",
     "evaluate_model",
     "load_agent",
@@ -210,6 +216,15 @@ def residual_base(
         return build_base_policy(env_id, str(residual["base"]), nominal)
     finally:
         nominal.close()
+
+
+def default_vec_env(env_id: str) -> str:
+    """Return ``"native"`` if ``env_id`` has a native vector env, else ``"dummy"``."""
+    import gymnasium as gym
+
+    import crane_envs  # noqa: F401  (registers the ids)
+
+    return "native" if gym.spec(env_id).vector_entry_point is not None else "dummy"
 
 
 def make_env(
@@ -611,23 +626,27 @@ def train(
     torch.set_num_threads(int(threads))
 
     residual = config.get("residual") or None
-    kind = config.get("vec_env", "dummy")
+    kind = config.get("vec_env") or default_vec_env(env_id)
+    config["vec_env"] = kind  # recorded in config.yml
     if kind not in ("dummy", "native"):
         raise ValueError(f"vec_env must be 'dummy' or 'native', got {kind!r}")
     if kind == "native":
-        # the native vector env of N cranes in one space, through the SB3 adapter
-        if randomize or residual:
-            raise ValueError(
-                "vec_env 'native' steps the registered env as it is: it cannot be combined "
-                "with randomize or residual (set them to {} / null)"
-            )
+        # the native vector env of N cranes in one space, through the SB3 adapters
+        if default_vec_env(env_id) != "native":
+            raise ValueError(f"vec_env 'native': {env_id} has no native vector env; use 'dummy'")
         from stable_baselines3.common.vec_env import VecMonitor
 
-        from agents.vec_env import make_native_vec_env
+        from agents.vec_env import make_native_residual_vec_env, make_native_vec_env
 
-        vec_env: VecEnv = VecMonitor(
-            make_native_vec_env(env_id, n_envs, seed, **env_kwargs_from_config(merged_env_kwargs))
-        )
+        native_kwargs = env_kwargs_from_config(merged_env_kwargs)
+        ranges = {k: tuple(v) for k, v in randomize.items()} or None
+        if residual:
+            native: Any = make_native_residual_vec_env(
+                env_id, n_envs, seed, residual, ranges, **native_kwargs
+            )
+        else:
+            native = make_native_vec_env(env_id, n_envs, seed, randomize=ranges, **native_kwargs)
+        vec_env: VecEnv = VecMonitor(native)
     else:
         vec_env = make_vec_env(
             lambda: make_env(env_id, merged_env_kwargs, randomize, residual),

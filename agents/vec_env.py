@@ -23,12 +23,13 @@ env: ``seed(s)`` before ``reset()`` gives env ``i`` the seed ``s + i``.
 from __future__ import annotations
 
 import time
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
 
-__all__ = ["make_native_vec_env"]  # and NativeVecEnv, built on first use
+__all__ = ["make_native_residual_vec_env", "make_native_vec_env"]
+# and NativeVecEnv, NativeResidualVecEnv: built on first use
 
 
 def _vec_env_base() -> Any:
@@ -62,10 +63,54 @@ def make_native_vec_env(
     return adapter
 
 
+def make_native_residual_vec_env(
+    env_id: str,
+    n_envs: int,
+    seed: int | None,
+    residual: Mapping[str, Any],
+    randomize: Mapping[str, Any] | None = None,
+    **env_kwargs: Any,
+) -> Any:
+    """Return an SB3 ``VecEnv`` of residual episodes on the native vector env of ``env_id``.
+
+    The native counterpart of ``n_envs`` :class:`agents.residual.ResidualShaping`
+    envs (see :class:`NativeResidualVecEnv`): ``residual`` is a config's
+    ``residual`` block (``base``, ``scale``, ``deadband``, ``window``,
+    ``reward``), ``randomize`` the domain randomization's ranges (each crane
+    draws its own plant), ``env_kwargs`` the nominal env's arguments (the
+    base policy is designed on that nominal env).
+    """
+    import gymnasium as gym
+
+    import crane_envs  # noqa: F401  (registers the ids)
+    from agents.residual import build_base_policy, correction_settings
+
+    vec = gym.make_vec(
+        env_id,
+        num_envs=n_envs,
+        vectorization_mode="vector_entry_point",
+        randomize=dict(randomize) if randomize else None,
+        **env_kwargs,
+    )
+    nominal = gym.make(env_id, **env_kwargs)
+    try:
+        base = build_base_policy(env_id, str(residual["base"]), nominal)
+    finally:
+        nominal.close()
+    adapter = _residual_class()(
+        vec.unwrapped, base, reward=residual.get("reward"), **correction_settings(residual)
+    )
+    if seed is not None:
+        adapter.seed(seed)
+    return adapter
+
+
 def __getattr__(name: str) -> Any:
-    """``NativeVecEnv``: the adapter class, built on first use (SB3 is imported then)."""
+    """``NativeVecEnv``, ``NativeResidualVecEnv``: the classes, built on first use (SB3 then)."""
     if name == "NativeVecEnv":
         return _adapter_class()
+    if name == "NativeResidualVecEnv":
+        return _residual_class()
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
@@ -188,3 +233,246 @@ def _adapter_class() -> Any:
 
     _ADAPTER = NativeVecEnv
     return _ADAPTER
+
+
+_RESIDUAL: Any = None
+
+
+def _residual_class() -> Any:
+    global _RESIDUAL
+    if _RESIDUAL is not None:
+        return _RESIDUAL
+    base_class = _vec_env_base()
+    from agents.residual import DEFAULT_REWARD, ResidualCommand
+
+    class NativeResidualVecEnv(base_class):  # type: ignore[misc, valid-type]
+        """Residual episodes (:class:`agents.residual.ResidualShaping`) on a native vector env.
+
+        Every crane of the vector env runs one residual episode at a time:
+        the base command until it ends, the correction window (the agent's
+        steps), then the base's zero command until the crane is still; the
+        reward is the single wrapper's (the effort term in the window, then
+        minus the weighted swing left, deg, and position error, m).
+
+        All cranes start their episodes together with **the same move**
+        (crane 0 draws it; the others are reset with its ``move_options``),
+        while each draws its own plant and disturbances from its own seed.
+        The base command, designed on the nominal plant and open loop, is
+        then one command for all: every crane's window opens and closes on
+        the same step, the agent acts on all cranes at once, and the steps
+        before and after the window run inside :meth:`reset` and
+        :meth:`step_wait`. A crane whose env ends early (a termination, or
+        its time up) gets its outcome then and stays in that absorbing state
+        (reward 0, the same observation) until the others are done; after
+        the window a crane's outcome is taken on the step it is still.
+
+        Parameters
+        ----------
+        vector_env : crane_envs.envs.vector.CraneVectorEnv
+            The native vector env (possibly domain-randomized).
+        base : policy
+            The base policy (:func:`agents.residual.build_base_policy` on the
+            nominal env).
+        scale, deadband, window : float
+            The correction (see :class:`agents.residual.ResidualCommand`);
+            ``window`` > 0 s.
+        reward : mapping, optional
+            Weights among :data:`agents.residual.DEFAULT_REWARD`.
+        """
+
+        def __init__(
+            self,
+            vector_env: Any,
+            base: Any,
+            *,
+            scale: float,
+            deadband: float,
+            window: float,
+            reward: Mapping[str, float] | None = None,
+        ) -> None:
+            import math
+
+            from gymnasium import spaces
+
+            if not (math.isfinite(window) and window > 0.0):
+                raise ValueError(f"window must be finite and > 0 s, got {window!r}")
+            weights = dict(DEFAULT_REWARD)
+            for k, v in (reward or {}).items():
+                if k not in weights:
+                    raise ValueError(f"reward has unknown weight {k!r}; known: {sorted(weights)}")
+                if not (math.isfinite(v) and v >= 0):
+                    raise ValueError(f"reward[{k!r}] must be finite and >= 0, got {v!r}")
+                weights[k] = float(v)
+            self.weights = weights
+            self.venv = vector_env
+            self.command = ResidualCommand.for_env(base, vector_env, scale, deadband, window)
+            n = vector_env.num_envs
+            inner = vector_env.single_observation_space
+            n_extra = self.command.n_actions + 2
+            low = np.concatenate([inner.low, np.full(n_extra, -np.inf, np.float32)])
+            high = np.concatenate([inner.high, np.full(n_extra, np.inf, np.float32)])
+            space = spaces.Box(low, high, dtype=np.float32)
+            super().__init__(n, space, vector_env.single_action_space)
+            names = list(vector_env.observation_names)
+            self._velocity = [i for i, m in enumerate(names) if m.endswith(".velocity")]
+            self._reference = [i for i, m in enumerate(names) if m.endswith(".reference")]
+            self._seed: int | None = None
+            self._actions: np.ndarray | None = None
+            self._raw = np.zeros((n, len(names)), np.float32)
+            self._base = np.zeros(self.command.n_actions)
+            self._done = np.zeros(n, dtype=bool)  # the crane's outcome is decided
+            self._pending = np.zeros(n, dtype=bool)  # ... and still to be paid
+            self._outcome = np.zeros(n)  # the outcome term of the reward
+            self._swing = np.zeros(n)
+            self._error = np.zeros(n)
+            self._returns = np.zeros(n)
+            self._length = 0
+            self._final_obs = np.zeros((n, space.shape[0]), np.float32)
+            self._t0 = time.perf_counter()
+
+        # ------------------------------------------------------------ episodes
+        def _obs(self) -> np.ndarray:
+            return self.command.observation(self._raw, self._base)
+
+        def _finish(self, cranes: np.ndarray, swing: np.ndarray, error: np.ndarray) -> None:
+            """Decide the outcome of ``cranes`` (bool mask): swing (rad), position error (m)."""
+            w = self.weights
+            self._outcome[cranes] = -(
+                w["swing"] * np.degrees(swing[cranes]) + w["position"] * error[cranes]
+            )
+            self._swing[cranes] = swing[cranes]
+            self._error[cranes] = error[cranes]
+            self._final_obs[cranes] = self._obs()[cranes]
+            self._done |= cranes
+            self._pending |= cranes
+
+        def _advance(self, env_actions: np.ndarray) -> np.ndarray:
+            """Step every crane once; return the effort reward terms (one per crane)."""
+            obs, _, terminated, truncated, info = self.venv.step(env_actions)
+            live = ~self._done
+            self._raw[live] = obs[live]
+            effort = np.asarray(info["reward_terms"]["effort"], dtype=float)
+            swing = np.asarray(info["swing_amplitude"], dtype=float)
+            error = self.venv.position_error()
+            first = int(np.argmax(live)) if live.any() else 0
+            ref = self._raw[live][:, self._reference]
+            if ref.size and not np.all(ref == ref[0]):  # pragma: no cover - by construction
+                raise RuntimeError("the cranes' moves differ: their base commands would too")
+            self._base = self.command.base_action(self._raw[first], False)
+            ended = live & (terminated | truncated)
+            if self.command.after and not self.command.in_window:
+                still = ~np.any(obs[:, self._velocity] != 0.0, axis=1)
+                ended |= live & still
+            if ended.any():
+                self._finish(ended, swing, error)
+            return effort
+
+        def _base_actions(self) -> np.ndarray:
+            b = np.clip(self._base, -1.0, 1.0).astype(np.float32)
+            return np.broadcast_to(b, (self.num_envs, b.size)).copy()
+
+        def _start(self) -> np.ndarray:
+            n = self.num_envs
+            first = np.zeros(n, dtype=bool)
+            first[0] = True
+            seeds: Any = None if self._seed is None else [self._seed + i for i in range(n)]
+            obs, _ = self.venv.reset(seed=seeds, options={"reset_mask": first})
+            if n > 1:
+                move = dict(self.venv._crane(0).move_options)
+                rest, _ = self.venv.reset(seed=seeds, options={"reset_mask": ~first, **move})
+                obs[1:] = rest[1:]
+            self._seed = None
+            self._raw[:] = obs
+            self.command.reset()
+            self._base = self.command.base_action(self._raw[0], True)
+            self._done[:] = False
+            self._pending[:] = False
+            self._outcome[:] = 0.0
+            self._returns[:] = 0.0
+            self._length = 0
+            while not self.command.in_window and not self._done.all():
+                self._advance(self._base_actions())
+            return self._obs()
+
+        # --------------------------------------------------------- VecEnv API
+        def reset(self) -> np.ndarray:
+            """Start every crane's episode (the same move) and run to the correction window."""
+            self.reset_infos = [dict[str, Any]() for _ in range(self.num_envs)]
+            return self._start()
+
+        def step_async(self, actions: np.ndarray) -> None:
+            """Remember the actions (shape ``(num_envs, n_act)``)."""
+            self._actions = np.asarray(actions)
+
+        def step_wait(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[dict[str, Any]]]:
+            """One correction step for every crane; at the window's end, every episode's end."""
+            assert self._actions is not None, "step_async() first"
+            n = self.num_envs
+            actions = np.asarray(self._actions, dtype=np.float64).reshape(n, -1)
+            if not np.all(np.isfinite(actions)):
+                raise ValueError("actions must be finite; the state is unchanged")
+            acting = ~self._done
+            env_actions = self._base_actions()
+            env_actions[acting] = self.command.combine(self._base, actions[acting])
+            effort = self._advance(env_actions)
+            rewards = np.where(acting, self.weights["effort"] * effort, 0.0)
+            self._length += 1
+            while not self.command.in_window and not self._done.all():
+                self._advance(self._base_actions())  # after the window: until every crane is still
+            rewards += np.where(self._pending, self._outcome, 0.0)
+            self._pending[:] = False
+            self._returns += rewards
+            if not self._done.all():
+                obs = self._obs()
+                obs[self._done] = self._final_obs[self._done]  # the absorbing states
+                no_info: list[dict[str, Any]] = [{} for _ in range(n)]
+                return obs, rewards.astype(np.float32), np.zeros(n, dtype=bool), no_info
+            now = round(time.perf_counter() - self._t0, 6)
+            infos: list[dict[str, Any]] = [
+                {
+                    "terminal_observation": self._final_obs[i].copy(),
+                    "TimeLimit.truncated": False,
+                    "episode": {"r": float(self._returns[i]), "l": self._length, "t": now},
+                    "residual_swing": float(self._swing[i]),
+                    "final_position_error": float(self._error[i]),
+                }
+                for i in range(n)
+            ]
+            obs = self._start()
+            return obs, rewards.astype(np.float32), np.ones(n, dtype=bool), infos
+
+        def close(self) -> None:
+            """Close the vector env."""
+            self.venv.close()
+
+        def seed(self, seed: int | None = None) -> Sequence[int | None]:
+            """Seed the next reset: crane ``i`` gets ``seed + i``."""
+            self._seed = seed
+            return [None if seed is None else seed + i for i in range(self.num_envs)]
+
+        def get_attr(self, attr_name: str, indices: Any = None) -> list[Any]:
+            """Return the vector env's attribute, once per selected env."""
+            value = getattr(self.venv, attr_name)
+            return [value for _ in self._get_indices(indices)]
+
+        def set_attr(self, attr_name: str, value: Any, indices: Any = None) -> None:
+            """Set an attribute of the vector env (shared by every env)."""
+            setattr(self.venv, attr_name, value)
+
+        def env_method(
+            self, method_name: str, *method_args: Any, indices: Any = None, **method_kwargs: Any
+        ) -> list[Any]:
+            """Call a method of the vector env once (its result repeated per selected env)."""
+            result = getattr(self.venv, method_name)(*method_args, **method_kwargs)
+            return [result for _ in self._get_indices(indices)]
+
+        def env_is_wrapped(self, wrapper_class: type, indices: Any = None) -> list[bool]:
+            """Return False for every env (the native envs are not wrapped)."""
+            return [False for _ in self._get_indices(indices)]
+
+        def get_images(self) -> Sequence[np.ndarray | None]:
+            """No rendering."""
+            return [None for _ in range(self.num_envs)]
+
+    _RESIDUAL = NativeResidualVecEnv
+    return _RESIDUAL

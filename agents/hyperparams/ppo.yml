@@ -4,10 +4,11 @@
 # rewards, saved as normalization.npz beside the model) and `residual` (a
 # feedback correction of a baseline policy: base, scale, deadband, window,
 # reward; see agents.residual; null for none) are the run's; every other key
-# goes to stable_baselines3.PPO. `vec_env`: `dummy` (SB3's DummyVecEnv of
-# n_envs single envs, the default) or `native` (the env's native vector env of
-# n_envs cranes in one pymunk space through agents.vec_env; not with
-# randomize or residual).
+# goes to stable_baselines3.PPO. `vec_env`: `native` (the env's native vector
+# env of n_envs cranes in one pymunk space through agents.vec_env, with each
+# crane's own randomized plant and the residual episodes; the default where
+# the env has one) or `dummy` (SB3's DummyVecEnv of n_envs single envs; the
+# default for ShaperDesign-v0).
 default:
   n_timesteps: 200000
   n_envs: 4
@@ -25,8 +26,13 @@ default:
   randomize: {}
   normalize: true
 
+# the residual agents train on 32 cranes of the native vector env (python -m
+# agents.train_time: within 60 s and 90 s on 2 cores)
 crane_envs/PlanarCrane-v0:
   n_timesteps: 300000
+  n_envs: 32
+  n_steps: 128
+  batch_size: 512
   env_kwargs: {}
   randomize: {frequency_error: [-0.2, 0.2]}
   residual: {base: zvd, scale: 0.3, deadband: 0.01, window: 0.4}
@@ -36,6 +42,7 @@ crane_envs/TowerCrane-v0:
   env_kwargs: {actuated: [slew]}
   randomize: {frequency_error: [-0.2, 0.2]}
   n_timesteps: 300000
+  n_envs: 32
   n_steps: 1024
   gamma: 0.99
   learning_rate: 0.0001
