@@ -49,6 +49,7 @@ __all__ = [
     "ResidualShaping",
     "build_base_policy",
     "correction_settings",
+    "reward_weights",
 ]
 
 DEFAULT_CORRECTION: dict[str, float] = {"scale": 0.25, "deadband": 0.01, "window": 0.3}
@@ -61,6 +62,24 @@ DEFAULT_REWARD: dict[str, float] = {"swing": 1.0, "position": 10.0, "effort": 0.
 def correction_settings(block: Mapping[str, Any]) -> dict[str, float]:
     """Return a ``residual`` block's ``scale``, ``deadband`` and ``window``, defaults filled in."""
     return {k: float(block.get(k, v)) for k, v in DEFAULT_CORRECTION.items()}
+
+
+def reward_weights(reward: Mapping[str, float] | None, window: float) -> dict[str, float]:
+    """Return the training reward's weights (:data:`DEFAULT_REWARD` updated by ``reward``).
+
+    Also checks the training ``window`` (s), which must be > 0 for an episode
+    to hold a step. Raises ``ValueError`` naming a bad weight or the window.
+    """
+    weights = dict(DEFAULT_REWARD)
+    for k, v in (reward or {}).items():
+        if k not in weights:
+            raise ValueError(f"reward has unknown weight {k!r}; known: {sorted(weights)}")
+        if not (math.isfinite(v) and v >= 0):
+            raise ValueError(f"reward[{k!r}] must be finite and >= 0, got {v!r}")
+        weights[k] = float(v)
+    if not (math.isfinite(window) and window > 0.0):
+        raise ValueError(f"window must be finite and > 0 s, got {window!r}")
+    return weights
 
 
 def build_base_policy(env_id: str, name: str, env: Any) -> Any:
@@ -262,16 +281,7 @@ class ResidualShaping(gym.Wrapper):
         reward: Mapping[str, float] | None = None,
     ) -> None:
         super().__init__(env)
-        weights = dict(DEFAULT_REWARD)
-        for k, v in (reward or {}).items():
-            if k not in weights:
-                raise ValueError(f"reward has unknown weight {k!r}; known: {sorted(weights)}")
-            if not (math.isfinite(v) and v >= 0):
-                raise ValueError(f"reward[{k!r}] must be finite and >= 0, got {v!r}")
-            weights[k] = float(v)
-        if not (math.isfinite(window) and window > 0.0):
-            raise ValueError(f"window must be finite and > 0 s, got {window!r}")
-        self.weights = weights
+        self.weights = reward_weights(reward, window)
         self.command = ResidualCommand.for_env(base, env, scale, deadband, window)
         inner = env.observation_space
         assert isinstance(inner, spaces.Box)

@@ -114,6 +114,59 @@ def __getattr__(name: str) -> Any:
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
+_PLUMBING: Any = None
+
+
+def _plumbing_class() -> Any:
+    """Return the class of the SB3 ``VecEnv`` methods both adapters share (built once)."""
+    global _PLUMBING
+    if _PLUMBING is not None:
+        return _PLUMBING
+    base = _vec_env_base()
+
+    class _Plumbing(base):  # type: ignore[misc, valid-type]
+        """Closing, seeding, attributes and methods of the wrapped native vector env."""
+
+        venv: Any
+        _seed: int | None
+
+        def close(self) -> None:
+            """Close the vector env."""
+            self.venv.close()
+
+        def seed(self, seed: int | None = None) -> Sequence[int | None]:
+            """Seed the next reset: env ``i`` gets ``seed + i``."""
+            self._seed = seed
+            return [None if seed is None else seed + i for i in range(self.num_envs)]
+
+        def get_attr(self, attr_name: str, indices: Any = None) -> list[Any]:
+            """Return the vector env's attribute, once per selected env."""
+            value = getattr(self.venv, attr_name)
+            return [value for _ in self._get_indices(indices)]
+
+        def set_attr(self, attr_name: str, value: Any, indices: Any = None) -> None:
+            """Set an attribute of the vector env (shared by every env)."""
+            setattr(self.venv, attr_name, value)
+
+        def env_method(
+            self, method_name: str, *method_args: Any, indices: Any = None, **method_kwargs: Any
+        ) -> list[Any]:
+            """Call a method of the vector env once (its result repeated per selected env)."""
+            result = getattr(self.venv, method_name)(*method_args, **method_kwargs)
+            return [result for _ in self._get_indices(indices)]
+
+        def env_is_wrapped(self, wrapper_class: type, indices: Any = None) -> list[bool]:
+            """Return False for every env (the native envs are not wrapped)."""
+            return [False for _ in self._get_indices(indices)]
+
+        def get_images(self) -> Sequence[np.ndarray | None]:
+            """No rendering."""
+            return [None for _ in range(self.num_envs)]
+
+    _PLUMBING = _Plumbing
+    return _PLUMBING
+
+
 _ADAPTER: Any = None
 
 
@@ -121,7 +174,7 @@ def _adapter_class() -> Any:
     global _ADAPTER
     if _ADAPTER is not None:
         return _ADAPTER
-    base = _vec_env_base()
+    base = _plumbing_class()
 
     class NativeVecEnv(base):  # type: ignore[misc, valid-type]
         """SB3 ``VecEnv`` over a gymnasium ``NEXT_STEP`` vector env (see :mod:`agents.vec_env`).
@@ -198,39 +251,6 @@ def _adapter_class() -> Any:
                 self._lengths[ended] = 0
             return obs, rewards.astype(np.float32), dones, infos
 
-        def close(self) -> None:
-            """Close the vector env."""
-            self.venv.close()
-
-        def seed(self, seed: int | None = None) -> Sequence[int | None]:
-            """Seed the next reset: env ``i`` gets ``seed + i``."""
-            self._seed = seed
-            return [None if seed is None else seed + i for i in range(self.num_envs)]
-
-        def get_attr(self, attr_name: str, indices: Any = None) -> list[Any]:
-            """Return the vector env's attribute, once per selected env."""
-            value = getattr(self.venv, attr_name)
-            return [value for _ in self._get_indices(indices)]
-
-        def set_attr(self, attr_name: str, value: Any, indices: Any = None) -> None:
-            """Set an attribute of the vector env (shared by every env)."""
-            setattr(self.venv, attr_name, value)
-
-        def env_method(
-            self, method_name: str, *method_args: Any, indices: Any = None, **method_kwargs: Any
-        ) -> list[Any]:
-            """Call a method of the vector env once (its result repeated per selected env)."""
-            result = getattr(self.venv, method_name)(*method_args, **method_kwargs)
-            return [result for _ in self._get_indices(indices)]
-
-        def env_is_wrapped(self, wrapper_class: type, indices: Any = None) -> list[bool]:
-            """Return False for every env (the native envs are not wrapped)."""
-            return [False for _ in self._get_indices(indices)]
-
-        def get_images(self) -> Sequence[np.ndarray | None]:
-            """No rendering."""
-            return [None for _ in range(self.num_envs)]
-
     _ADAPTER = NativeVecEnv
     return _ADAPTER
 
@@ -242,8 +262,8 @@ def _residual_class() -> Any:
     global _RESIDUAL
     if _RESIDUAL is not None:
         return _RESIDUAL
-    base_class = _vec_env_base()
-    from agents.residual import DEFAULT_REWARD, ResidualCommand
+    base_class = _plumbing_class()
+    from agents.residual import ResidualCommand, reward_weights
 
     class NativeResidualVecEnv(base_class):  # type: ignore[misc, valid-type]
         """Residual episodes (:class:`agents.residual.ResidualShaping`) on a native vector env.
@@ -277,7 +297,8 @@ def _residual_class() -> Any:
             The correction (see :class:`agents.residual.ResidualCommand`);
             ``window`` > 0 s.
         reward : mapping, optional
-            Weights among :data:`agents.residual.DEFAULT_REWARD`.
+            Weights among :data:`agents.residual.DEFAULT_REWARD`
+            (:func:`agents.residual.reward_weights`).
         """
 
         def __init__(
@@ -290,20 +311,9 @@ def _residual_class() -> Any:
             window: float,
             reward: Mapping[str, float] | None = None,
         ) -> None:
-            import math
-
             from gymnasium import spaces
 
-            if not (math.isfinite(window) and window > 0.0):
-                raise ValueError(f"window must be finite and > 0 s, got {window!r}")
-            weights = dict(DEFAULT_REWARD)
-            for k, v in (reward or {}).items():
-                if k not in weights:
-                    raise ValueError(f"reward has unknown weight {k!r}; known: {sorted(weights)}")
-                if not (math.isfinite(v) and v >= 0):
-                    raise ValueError(f"reward[{k!r}] must be finite and >= 0, got {v!r}")
-                weights[k] = float(v)
-            self.weights = weights
+            self.weights = reward_weights(reward, window)
             self.venv = vector_env
             self.command = ResidualCommand.for_env(base, vector_env, scale, deadband, window)
             n = vector_env.num_envs
@@ -440,39 +450,6 @@ def _residual_class() -> Any:
             ]
             obs = self._start()
             return obs, rewards.astype(np.float32), np.ones(n, dtype=bool), infos
-
-        def close(self) -> None:
-            """Close the vector env."""
-            self.venv.close()
-
-        def seed(self, seed: int | None = None) -> Sequence[int | None]:
-            """Seed the next reset: crane ``i`` gets ``seed + i``."""
-            self._seed = seed
-            return [None if seed is None else seed + i for i in range(self.num_envs)]
-
-        def get_attr(self, attr_name: str, indices: Any = None) -> list[Any]:
-            """Return the vector env's attribute, once per selected env."""
-            value = getattr(self.venv, attr_name)
-            return [value for _ in self._get_indices(indices)]
-
-        def set_attr(self, attr_name: str, value: Any, indices: Any = None) -> None:
-            """Set an attribute of the vector env (shared by every env)."""
-            setattr(self.venv, attr_name, value)
-
-        def env_method(
-            self, method_name: str, *method_args: Any, indices: Any = None, **method_kwargs: Any
-        ) -> list[Any]:
-            """Call a method of the vector env once (its result repeated per selected env)."""
-            result = getattr(self.venv, method_name)(*method_args, **method_kwargs)
-            return [result for _ in self._get_indices(indices)]
-
-        def env_is_wrapped(self, wrapper_class: type, indices: Any = None) -> list[bool]:
-            """Return False for every env (the native envs are not wrapped)."""
-            return [False for _ in self._get_indices(indices)]
-
-        def get_images(self) -> Sequence[np.ndarray | None]:
-            """No rendering."""
-            return [None for _ in range(self.num_envs)]
 
     _RESIDUAL = NativeResidualVecEnv
     return _RESIDUAL

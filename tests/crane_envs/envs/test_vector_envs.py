@@ -448,12 +448,12 @@ def test_ppo_bench_trains_with_the_envs_own_config_on_both_sides():
     assert bench_config(TOWER, 64, minibatches=4)["batch_size"] == 64 * 1024 // 4
     with pytest.raises(ValueError, match="minibatches"):
         bench_config(TOWER, 64, minibatches=0)
-    # the config's own minibatches per rollout: its 4 envs x n_steps over batch_size 256
-    assert (own["n_envs"], own["n_steps"], own["batch_size"]) == (4, 1024, 256)
-    assert config_minibatches(TOWER) == 16 and config_minibatches(PLANAR) == 8
-    assert config_minibatches(TOWER, {"n_steps": 512}) == 8
+    # the config's own minibatches per rollout: its 32 envs x n_steps over batch_size
+    assert (own["n_envs"], own["n_steps"], own["batch_size"]) == (32, 1024, 256)
+    assert config_minibatches(TOWER) == 128 and config_minibatches(PLANAR) == 8
+    assert config_minibatches(TOWER, {"n_steps": 512}) == 64
     kept = bench_config(TOWER, 64, minibatches=config_minibatches(TOWER))
-    assert kept["batch_size"] == 64 * 1024 // 16
+    assert kept["batch_size"] == 64 * 1024 // 128
 
 
 def test_ppo_timing_splits_the_updates_from_the_whole_learn():

@@ -21,6 +21,7 @@ from gymnasium.vector import AutoresetMode, SyncVectorEnv
 
 import crane_envs  # noqa: F401
 from crane_envs.wrappers import DomainRandomization
+from tests.crane_envs.envs.test_vector_envs import assert_infos_equal
 
 PLANAR = "crane_envs/PlanarCrane-v0"
 TOWER = "crane_envs/TowerCrane-v0"
@@ -61,18 +62,6 @@ def reference(env_id, ranges, n=N, **kwargs):
         [lambda: DomainRandomization(env_id, ranges, **kwargs) for _ in range(n)],
         autoreset_mode=AutoresetMode.NEXT_STEP,
     )
-
-
-def assert_infos_equal(a, b, where=""):
-    assert sorted(a) == sorted(b), (where, sorted(a), sorted(b))
-    for key in a:
-        x, y = a[key], b[key]
-        if isinstance(x, dict):
-            assert_infos_equal(x, y, f"{where}.{key}")
-        else:
-            x, y = np.asarray(x), np.asarray(y)
-            assert x.dtype == y.dtype, (where, key, x.dtype, y.dtype)
-            assert x.tolist() == y.tolist(), (where, key, x, y)
 
 
 @pytest.mark.parametrize("seed", [0, 5])
