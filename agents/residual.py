@@ -49,13 +49,19 @@ __all__ = [
     "ResidualShaping",
     "build_base_policy",
     "correction_settings",
+    "outcome_reward",
     "reward_weights",
 ]
 
 DEFAULT_CORRECTION: dict[str, float] = {"scale": 0.25, "deadband": 0.01, "window": 0.3}
 """Correction of a config's ``residual`` block where it gives none (fractions of top speed, s)."""
 
-DEFAULT_REWARD: dict[str, float] = {"swing": 1.0, "position": 10.0, "effort": 0.0}
+DEFAULT_REWARD: dict[str, float] = {
+    "swing": 1.0,
+    "position": 10.0,
+    "effort": 0.0,
+    "incomplete": 0.0,
+}
 """Weights of :class:`ResidualShaping`'s reward (see its docstring)."""
 
 
@@ -80,6 +86,30 @@ def reward_weights(reward: Mapping[str, float] | None, window: float) -> dict[st
     if not (math.isfinite(window) and window > 0.0):
         raise ValueError(f"window must be finite and > 0 s, got {window!r}")
     return weights
+
+
+def outcome_reward(weights: Mapping[str, float], swing: Any, error: Any) -> Any:
+    r"""Return the reward for a residual episode's outcome (a float, or an array of them).
+
+    .. math::
+
+        -\bigl(w_s A_{deg} + w_p e + w_i [e > e_{tol}]\bigr)
+
+    with ``swing`` :math:`A` the swing left (rad, counted in degrees), ``error``
+    :math:`e` the position error (m) and :math:`e_{tol}` a finished move's
+    :data:`crane_envs.metrics.MOVE_POSITION_TOLERANCE` (1 cm): ``incomplete``
+    charges a move that does not count as finished. Arrays give one per crane.
+    """
+    from crane_envs.metrics import MOVE_POSITION_TOLERANCE
+
+    a = np.degrees(np.asarray(swing, dtype=float))
+    e = np.asarray(error, dtype=float)
+    r = -(
+        weights["swing"] * a
+        + weights["position"] * e
+        + weights["incomplete"] * (e > MOVE_POSITION_TOLERANCE)
+    )
+    return float(r) if r.ndim == 0 else r
 
 
 def build_base_policy(env_id: str, name: str, env: Any) -> Any:
@@ -243,11 +273,14 @@ class ResidualShaping(gym.Wrapper):
 
     .. math::
 
-        r = -w_s\, A_{deg} - w_p\, e - w_e \sum \lVert a_t - a_{t-1} \rVert^2
+        r = -w_s\, A_{deg} - w_p\, e - w_i\,[e > 1\,\mathrm{cm}]
+            - w_e \sum \lVert a_t - a_{t-1} \rVert^2
 
     with :math:`A_{deg}` the swing amplitude left at rest (deg; the residual
-    swing of :mod:`crane_envs.metrics`) and :math:`e` the position error then
-    (m); the steps inside the window earn only the effort term. Weights
+    swing of :mod:`crane_envs.metrics`), :math:`e` the position error then
+    (m) and :math:`w_i` a charge for a move left outside a finished move's
+    1 cm (:func:`outcome_reward`); the steps inside the window earn only the
+    effort term. Weights
     ``reward`` (defaults :data:`DEFAULT_REWARD`). ``info["residual_swing"]``
     (rad) and ``info["final_position_error"]`` (m) are set on the last step.
     If the env's episode ends before the window (a termination), the
@@ -352,7 +385,7 @@ class ResidualShaping(gym.Wrapper):
             amp = self._swing(info)
             crane: Any = self.env.unwrapped
             error = float(crane.position_error())
-            reward -= w["swing"] * math.degrees(amp) + w["position"] * error
+            reward += outcome_reward(w, amp, error)
             info = {**info, "residual_swing": amp, "final_position_error": error}
             self._done = True
         return self.command.observation(self._obs, self._base), reward, terminated, truncated, info

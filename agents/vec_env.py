@@ -263,7 +263,7 @@ def _residual_class() -> Any:
     if _RESIDUAL is not None:
         return _RESIDUAL
     base_class = _plumbing_class()
-    from agents.residual import ResidualCommand, reward_weights
+    from agents.residual import ResidualCommand, outcome_reward, reward_weights
 
     class NativeResidualVecEnv(base_class):  # type: ignore[misc, valid-type]
         """Residual episodes (:class:`agents.residual.ResidualShaping`) on a native vector env.
@@ -346,10 +346,7 @@ def _residual_class() -> Any:
 
         def _finish(self, cranes: np.ndarray, swing: np.ndarray, error: np.ndarray) -> None:
             """Decide the outcome of ``cranes`` (bool mask): swing (rad), position error (m)."""
-            w = self.weights
-            self._outcome[cranes] = -(
-                w["swing"] * np.degrees(swing[cranes]) + w["position"] * error[cranes]
-            )
+            self._outcome[cranes] = outcome_reward(self.weights, swing[cranes], error[cranes])
             self._swing[cranes] = swing[cranes]
             self._error[cranes] = error[cranes]
             self._final_obs[cranes] = self._obs()[cranes]

@@ -37,7 +37,13 @@ CASES = [
         PLANAR,
         {"wind_speed": 2.0, "turbulence": "kaimal", "turbulence_intensity": 0.3},
         {"frequency_error": (-0.2, 0.2), "wind_direction": (-3.0, 3.0)},
-        {"base": "zv", "scale": 0.5, "deadband": 0.0, "window": 0.6, "reward": {"effort": 0.1}},
+        {
+            "base": "zv",
+            "scale": 0.5,
+            "deadband": 0.0,
+            "window": 0.6,
+            "reward": {"effort": 0.1, "incomplete": 3.0},
+        },
     ),
     (
         TOWER,

@@ -149,3 +149,15 @@ def test_bad_actions_raise_and_unknown_bases_are_named():
         build_base_policy(PLANAR, "mi_zv", nominal)
     with pytest.raises(ValueError, match="window"):
         ResidualCommand.for_env(wrapped.command.base, nominal, 0.1, 0.0, -1.0)
+
+
+def test_outcome_reward_charges_swing_in_degrees_error_and_an_unfinished_move():
+    from agents.residual import DEFAULT_REWARD, outcome_reward
+
+    w = {**DEFAULT_REWARD, "swing": 2.0, "position": 10.0, "incomplete": 5.0}
+    # 0.01 rad = 0.573 deg; 5 mm is a finished move, 2 cm is not
+    assert outcome_reward(w, 0.01, 0.005) == pytest.approx(-(2.0 * 0.5729578 + 0.05), rel=1e-6)
+    assert outcome_reward(w, 0.01, 0.02) == pytest.approx(-(2.0 * 0.5729578 + 0.2 + 5.0), rel=1e-6)
+    batch = outcome_reward(w, np.array([0.0, 0.0]), np.array([0.0099, 0.0101]))
+    np.testing.assert_allclose(batch, [-0.099, -0.101 - 5.0])
+    assert isinstance(outcome_reward(DEFAULT_REWARD, 0.0, 0.0), float)
