@@ -20,8 +20,14 @@ speed); before the window and after it the command is the baseline's alone
 it stops the crane exactly, as the analytical shapers do: the residual
 swing and the move time keep their definitions (:mod:`crane_envs.metrics`:
 the crane is at rest when every drive's velocity is zero). The learned
-policy sees the env's observation with the base command, a flag ``after``
-(1 once the base command has ended) and the time since then appended.
+policy sees the env's observation with the base command, a flag (1 once the
+window has opened) and the time since then appended.
+
+With ``start: reference_end`` in the ``residual`` block the window opens
+instead when the raw reference ends, while the shaped command is still
+running its tail (a ZVD shaper's last period): the corrections then act
+during the move's deceleration, and a window no longer than that tail keeps
+the move's length.
 
 :class:`ResidualShaping` is the training wrapper: its episodes are the
 correction windows (the steps before and after, where the action has no
@@ -65,9 +71,19 @@ DEFAULT_REWARD: dict[str, float] = {
 """Weights of :class:`ResidualShaping`'s reward (see its docstring)."""
 
 
-def correction_settings(block: Mapping[str, Any]) -> dict[str, float]:
-    """Return a ``residual`` block's ``scale``, ``deadband`` and ``window``, defaults filled in."""
-    return {k: float(block.get(k, v)) for k, v in DEFAULT_CORRECTION.items()}
+WINDOW_STARTS = ("base_end", "reference_end")
+"""When a correction window opens: the base command's end (after the move) or the raw
+reference's end (during the move's shaped tail; see :class:`ResidualCommand`)."""
+
+
+def correction_settings(block: Mapping[str, Any]) -> dict[str, Any]:
+    """Return a ``residual`` block's ``scale``, ``deadband``, ``window`` and ``start``.
+
+    Defaults filled in (:data:`DEFAULT_CORRECTION`, ``start`` ``"base_end"``).
+    """
+    out: dict[str, Any] = {k: float(block.get(k, v)) for k, v in DEFAULT_CORRECTION.items()}
+    out["start"] = block.get("start", "base_end")
+    return out
 
 
 def reward_weights(reward: Mapping[str, float] | None, window: float) -> dict[str, float]:
@@ -148,10 +164,17 @@ class ResidualCommand:
     deadband : float
         Corrections smaller than this (fraction of top speed) are zero, in [0, scale).
     window : float
-        Seconds after the base command's end during which corrections are
+        Seconds from the window's start during which corrections are
         allowed (>= 0).
     time_index, reference_left_index : int
         Positions of ``time`` and ``reference_time_left`` in the observation.
+    start : {"base_end", "reference_end"}
+        When the window opens: once the base command has ended (the default:
+        corrections after the move, which lengthen it by up to ``window``), or
+        once the raw reference has ended, so that the window covers the
+        shaped command's tail (a ZVD shaper's last period; corrections during
+        the move's deceleration, which keep its length if ``window`` ends
+        with the base command).
     """
 
     def __init__(
@@ -163,7 +186,10 @@ class ResidualCommand:
         window: float,
         time_index: int,
         reference_left_index: int,
+        start: str = "base_end",
     ) -> None:
+        if start not in WINDOW_STARTS:
+            raise ValueError(f"start must be one of {WINDOW_STARTS}, got {start!r}")
         if not (math.isfinite(scale) and 0.0 < scale <= 2.0):
             raise ValueError(f"scale must be in (0, 2], got {scale!r}")
         if not (math.isfinite(deadband) and 0.0 <= deadband < scale):
@@ -177,8 +203,11 @@ class ResidualCommand:
         self.deadband = float(deadband)
         self._time_index = time_index
         self._left_index = reference_left_index
+        self.start = start
         self._after = False
         self._end = math.inf  # time the base command ended (s)
+        self._opened = False
+        self._open = math.inf  # time the window opened (s)
         self._now = 0.0
 
     @classmethod
@@ -189,6 +218,7 @@ class ResidualCommand:
         scale: float,
         deadband: float,
         window: float,
+        start: str = "base_end",
     ) -> ResidualCommand:
         """Build it for ``env`` (observation layout from ``unwrapped.observation_names``)."""
         u = env.unwrapped
@@ -201,6 +231,7 @@ class ResidualCommand:
             window,
             names.index("time"),
             names.index("reference_time_left"),
+            start,
         )
 
     def reset(self) -> None:
@@ -208,6 +239,8 @@ class ResidualCommand:
         self.base.reset()
         self._after = False
         self._end = math.inf
+        self._opened = False
+        self._open = math.inf
         self._now = 0.0
 
     def base_action(self, obs: NDArray[Any], start: bool) -> NDArray[np.float64]:
@@ -215,9 +248,13 @@ class ResidualCommand:
         action, _ = self.base.predict(obs, None, np.array([start]), True)
         base = np.asarray(action, dtype=np.float64).reshape(self.n_actions)
         self._now = float(obs[self._time_index])
-        if not self._after and obs[self._left_index] == 0.0 and not base.any():
+        reference_over = obs[self._left_index] == 0.0
+        if not self._after and reference_over and not base.any():
             self._after = True  # the base command has ended (it stays 0 from now)
             self._end = self._now
+        if not self._opened and (self._after if self.start == "base_end" else reference_over):
+            self._opened = True
+            self._open = self._now
         return base
 
     @property
@@ -226,19 +263,26 @@ class ResidualCommand:
         return self._after
 
     @property
+    def opened(self) -> bool:
+        """Whether the window has opened (it may have closed again)."""
+        return self._opened
+
+    @property
     def in_window(self) -> bool:
         """Whether the correction acts on the coming step."""
-        return self._after and self._now - self._end < self.window - 1e-9
+        return self._opened and self._now - self._open < self.window - 1e-9
 
     def observation(self, obs: NDArray[Any], base: NDArray[np.float64]) -> NDArray[np.float32]:
-        """Return the learned policy's observation: ``obs``, the base action, ``after``, time since.
+        """Return the learned policy's observation: ``obs``, the base action, window flag, time.
 
-        The last entry is the time since the base command ended (s; 0 before).
-        ``obs`` may be a batch, shape ``(n, n_obs)``, of cranes that share
-        this base command (the same entries are appended to each row).
+        The last two entries: 1 once the window has opened (with ``start``
+        ``"base_end"``: once the base command has ended), and the time since
+        it opened (s; 0 before). ``obs`` may be a batch, shape ``(n, n_obs)``,
+        of cranes that share this base command (the same entries are appended
+        to each row).
         """
-        since = self._now - self._end if self._after else 0.0
-        extra = np.concatenate([base, [1.0 if self._after else 0.0, since]]).astype(np.float32)
+        since = self._now - self._open if self._opened else 0.0
+        extra = np.concatenate([base, [1.0 if self._opened else 0.0, since]]).astype(np.float32)
         o = np.asarray(obs, dtype=np.float32)
         if o.ndim == 2:
             return np.concatenate([o, np.broadcast_to(extra, (o.shape[0], extra.size))], axis=1)
@@ -298,9 +342,11 @@ class ResidualShaping(gym.Wrapper):
     deadband : float
         Smallest nonzero correction (fraction of top speed).
     window : float
-        Seconds after the base command's end during which corrections act, > 0.
+        Seconds from the window's start during which corrections act, > 0.
     reward : mapping, optional
         Weights among :data:`DEFAULT_REWARD` (others keep their defaults).
+    start : {"base_end", "reference_end"}
+        When the window opens (see :class:`ResidualCommand`).
     """
 
     def __init__(
@@ -312,10 +358,11 @@ class ResidualShaping(gym.Wrapper):
         deadband: float = DEFAULT_CORRECTION["deadband"],
         window: float = DEFAULT_CORRECTION["window"],
         reward: Mapping[str, float] | None = None,
+        start: str = "base_end",
     ) -> None:
         super().__init__(env)
         self.weights = reward_weights(reward, window)
-        self.command = ResidualCommand.for_env(base, env, scale, deadband, window)
+        self.command = ResidualCommand.for_env(base, env, scale, deadband, window, start)
         inner = env.observation_space
         assert isinstance(inner, spaces.Box)
         n_extra = self.command.n_actions + 2

@@ -296,6 +296,8 @@ def _residual_class() -> Any:
         scale, deadband, window : float
             The correction (see :class:`agents.residual.ResidualCommand`);
             ``window`` > 0 s.
+        start : str
+            When the window opens (:class:`agents.residual.ResidualCommand`).
         reward : mapping, optional
             Weights among :data:`agents.residual.DEFAULT_REWARD`
             (:func:`agents.residual.reward_weights`).
@@ -310,12 +312,13 @@ def _residual_class() -> Any:
             deadband: float,
             window: float,
             reward: Mapping[str, float] | None = None,
+            start: str = "base_end",
         ) -> None:
             from gymnasium import spaces
 
             self.weights = reward_weights(reward, window)
             self.venv = vector_env
-            self.command = ResidualCommand.for_env(base, vector_env, scale, deadband, window)
+            self.command = ResidualCommand.for_env(base, vector_env, scale, deadband, window, start)
             n = vector_env.num_envs
             inner = vector_env.single_observation_space
             n_extra = self.command.n_actions + 2

@@ -46,6 +46,18 @@ CASES = [
         },
     ),
     (
+        PLANAR,
+        {},
+        {"frequency_error": (-0.3, 0.3), "wind_speed": (0.0, 2.0)},
+        {
+            "base": "zvd",
+            "scale": 0.5,
+            "window": 2.0,
+            "start": "reference_end",
+            "reward": {"incomplete": 2.0},
+        },
+    ),
+    (
         TOWER,
         {"actuated": ("slew",)},
         {"frequency_error": (-0.2, 0.2), "damping_ratio": (0.0, 0.05)},

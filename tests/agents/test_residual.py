@@ -161,3 +161,37 @@ def test_outcome_reward_charges_swing_in_degrees_error_and_an_unfinished_move():
     batch = outcome_reward(w, np.array([0.0, 0.0]), np.array([0.0099, 0.0101]))
     np.testing.assert_allclose(batch, [-0.099, -0.101 - 5.0])
     assert isinstance(outcome_reward(DEFAULT_REWARD, 0.0, 0.0), float)
+
+
+def test_a_reference_end_window_opens_when_the_raw_reference_ends_during_the_shaped_tail():
+    env, nominal = gym.make(PLANAR), gym.make(PLANAR)
+    base = build_base_policy(PLANAR, "zvd", nominal)
+    window = 1.0
+    cmd = ResidualCommand.for_env(base, env, 0.3, 0.0, window, start="reference_end")
+    names = list(env.unwrapped.observation_names)
+    left, now = names.index("reference_time_left"), names.index("time")
+    obs, _ = env.reset(seed=0)
+    cmd.reset()
+    first_zero = corrected = base_end = None
+    steps_corrected, start = 0, True
+    for _ in range(2000):
+        b = cmd.base_action(obs, start)
+        start = False
+        if first_zero is None and obs[left] == 0.0:
+            first_zero = float(obs[now])
+        if cmd.after and base_end is None:
+            base_end = float(obs[now])
+        action = cmd.combine(b, np.ones(1))
+        if not np.array_equal(action, np.clip(b, -1, 1).astype(np.float32)):
+            steps_corrected += 1
+            corrected = float(obs[now]) if corrected is None else corrected
+            assert cmd.opened and cmd.observation(obs, b)[-2] == 1.0
+        obs, _, terminated, truncated, _ = env.step(action)
+        if terminated or truncated:
+            break
+    # it opens on the first step without reference, while ZVD's tail (one period) still runs
+    assert corrected == first_zero
+    assert base_end > first_zero + 0.9 * window
+    assert steps_corrected == round(window / env.unwrapped.control_dt)
+    with pytest.raises(ValueError, match="start must be one of"):
+        ResidualCommand.for_env(base, env, 0.3, 0.0, window, start="midway")
