@@ -175,7 +175,7 @@ def load_config(
     return config
 
 
-RESIDUAL_KEYS = ("base", "scale", "deadband", "window", "reward")
+RESIDUAL_KEYS = ("base", "scale", "deadband", "window", "reward", "start")
 """Keys of a config's ``residual`` block (:mod:`agents.residual`)."""
 
 

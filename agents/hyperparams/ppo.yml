@@ -3,7 +3,7 @@
 # `env_kwargs`, `randomize`, `normalize` (VecNormalize of observations and
 # rewards, saved as normalization.npz beside the model) and `residual` (a
 # feedback correction of a baseline policy: base, scale, deadband, window,
-# reward; see agents.residual; null for none) are the run's; every other key
+# reward, start; see agents.residual; null for none) are the run's; every other key
 # goes to stable_baselines3.PPO. `vec_env`: `native` (the env's native vector
 # env of n_envs cranes in one pymunk space through agents.vec_env, with each
 # crane's own randomized plant and the residual episodes; the default where
