@@ -20,8 +20,8 @@ in ``DIR``:
   on the same episodes;
 * ``scores.csv``: every (variant, seed, plant) score;
 * ``learning_curves.png``: the IQM over seeds of the training-time
-  evaluation (residual swing of the same fixed episodes at every
-  evaluation), with its stratified bootstrap band;
+  evaluation (each run's residual swing on 4 episodes of its training band,
+  the same episodes at each of its evaluations), with a bootstrap band;
 * ``profiles.png``: performance profiles, the fraction of (seed, plant)
   runs whose residual swing is at most :math:`\tau`, with bootstrap bands.
 
@@ -439,8 +439,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         "",
         "## Learning curves",
         "",
-        "The residual swing of the same fixed training-band episodes at every training-time "
-        "evaluation: the IQM over seeds and its 95 % stratified bootstrap band.",
+        "The training-time evaluations (`agents.train`'s callback: every run's residual swing "
+        "on 4 episodes of its training band, the same episodes at each evaluation of that run, "
+        "other episodes for each seed): the IQM over seeds and its 95 % bootstrap band.",
         "",
         "![Learning curves: IQM over seeds with bootstrap bands](learning_curves.png)",
         "",

@@ -13,7 +13,7 @@ import crane_envs  # noqa: F401
 from crane_envs.wrappers import DomainRandomization
 
 PLANAR = "crane_envs/PlanarCrane-v0"
-SMALL = {"n_steps": 128, "batch_size": 128, "n_epochs": 2}
+SMALL = {"n_envs": 4, "n_steps": 128, "batch_size": 128, "n_epochs": 2}
 
 
 def test_a_short_training_run_saves_reloads_and_evaluates(tmp_path):
@@ -25,7 +25,7 @@ def test_a_short_training_run_saves_reloads_and_evaluates(tmp_path):
     out = tmp_path / "run"
     code = T.main(
         ["--algo", "ppo", "--env", PLANAR, "--seed", "1", "--timesteps", "2048", "--out",
-         str(out), "--hyperparams", "n_steps=128", "batch_size=128", "n_epochs=2",
+         str(out), "--hyperparams", "n_envs=4", "n_steps=128", "batch_size=128", "n_epochs=2",
          "--eval-freq", "1024", "--eval-episodes", "1", "--checkpoint-freq", "1024",
          "--no-progress", "--env-kwargs", "ideal_drive=true"]
     )  # fmt: skip
