@@ -20,8 +20,9 @@ in ``DIR``:
   on the same episodes;
 * ``scores.csv``: every (variant, seed, plant) score;
 * ``learning_curves.png``: the IQM over seeds of the training-time
-  evaluation (each run's residual swing on 4 episodes of its training band,
-  the same episodes at each of its evaluations), with a bootstrap band;
+  evaluation (each run's residual swing and move time on 4 episodes of its
+  training band, the same episodes at each of its evaluations), with a
+  bootstrap band;
 * ``profiles.png``: performance profiles, the fraction of (seed, plant)
   runs whose residual swing is at most :math:`\tau`, with bootstrap bands.
 
@@ -281,13 +282,20 @@ def _train_variant(
     return runs
 
 
-def _curve(runs: Sequence[Path]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """Training-time evaluations of every run, on their common steps: (steps, (seeds, steps))."""
+def _curve(
+    runs: Sequence[Path],
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """Training-time evaluations of every run on their common steps.
+
+    Returns the steps and, each of shape ``(seeds, steps)``, the residual
+    swing (deg) and the move time (s).
+    """
     histories = [json.loads((r / "eval.json").read_text()).get("history", []) for r in runs]
     n = min(len(h) for h in histories)
     steps = np.array([h["timesteps"] for h in histories[0][:n]], dtype=float)
-    values = np.array([[h["residual_swing_deg"] for h in hist[:n]] for hist in histories])
-    return steps, values
+    swing = np.array([[h["residual_swing_deg"] for h in hist[:n]] for hist in histories])
+    move = np.array([[h["move_time"] for h in hist[:n]] for hist in histories])
+    return steps, swing, move
 
 
 def _plots(out: Path, curves: dict[str, Any], profiles: dict[str, NDArray[np.float64]]) -> None:
@@ -296,21 +304,29 @@ def _plots(out: Path, curves: dict[str, Any], profiles: dict[str, NDArray[np.flo
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(1, len(curves), figsize=(4.2 * len(curves), 3.4), squeeze=False)
-    for ax, (name, (steps, values)) in zip(axes[0], curves.items(), strict=True):
-        if values.shape[1] == 0:
-            continue
-        mid = iqm(values, axis=0)
-        band = [stratified_bootstrap_ci(values[:, [k]], seed=k)[1:] for k in range(values.shape[1])]
-        lo, hi = np.array(band).T
-        ax.plot(steps, mid, color="C0", label="IQM over seeds")
-        ax.fill_between(steps, lo, hi, color="C0", alpha=0.25, label="95 % bootstrap CI")
-        ax.set_title(name, fontsize=9)
-        ax.set_xlabel("env steps")
-        ax.set_ylabel("residual swing (deg)")
-        ax.grid(alpha=0.3)
+    fig, axes = plt.subplots(
+        2, len(curves), figsize=(4.2 * len(curves), 6.2), squeeze=False, sharex="col"
+    )
+    n_seeds = 0
+    for col, (name, (steps, swing, move)) in enumerate(curves.items()):
+        n_seeds = swing.shape[0]
+        for row, (values, label) in enumerate(
+            ((swing, "residual swing (deg)"), (move, "move time (s)"))
+        ):
+            ax = axes[row][col]
+            if values.shape[1] == 0:
+                continue
+            mid = iqm(values, axis=0)
+            band = [stratified_bootstrap_ci(values[:, [k]], seed=k)[1:] for k in range(len(steps))]
+            lo, hi = np.array(band).T
+            ax.plot(steps, mid, color=f"C{row}", label="IQM over seeds")
+            ax.fill_between(steps, lo, hi, color=f"C{row}", alpha=0.25, label="95 % bootstrap CI")
+            ax.set_ylabel(label)
+            ax.grid(alpha=0.3)
+        axes[0][col].set_title(name, fontsize=9)
+        axes[1][col].set_xlabel("env steps")
     axes[0][0].legend(fontsize=8, loc="upper right")
-    fig.suptitle(f"Training-time evaluation, {values.shape[0]} seeds each", fontsize=10)
+    fig.suptitle(f"Training-time evaluation, {n_seeds} seeds each", fontsize=10)
     fig.tight_layout()
     fig.savefig(out / "learning_curves.png", dpi=110)
     plt.close(fig)
@@ -440,6 +456,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         "## Learning curves",
         "",
         "The training-time evaluations (`agents.train`'s callback: every run's residual swing "
+        "and move time "
         "on 4 episodes of its training band, the same episodes at each evaluation of that run, "
         "other episodes for each seed): the IQM over seeds and its 95 % bootstrap band.",
         "",
