@@ -18,6 +18,12 @@ pending autoreset), so the next step steps them normally. It reports
 and, as SB3's ``Monitor`` would, ``episode`` (``r``, ``l``, ``t``) in the
 infos of the envs whose episode ended. Seeding follows gymnasium's vector
 env: ``seed(s)`` before ``reset()`` gives env ``i`` the seed ``s + i``.
+
+:class:`NativeResidualVecEnv` (:func:`make_native_residual_vec_env`) is the
+native counterpart of :class:`agents.residual.ResidualShaping`: residual
+episodes of every crane of one batch at once, each crane with its own
+randomized plant. ``agents.train`` uses one or the other for the crane envs
+unless the config says ``vec_env: dummy``.
 """
 
 from __future__ import annotations
@@ -76,7 +82,7 @@ def make_native_residual_vec_env(
     The native counterpart of ``n_envs`` :class:`agents.residual.ResidualShaping`
     envs (see :class:`NativeResidualVecEnv`): ``residual`` is a config's
     ``residual`` block (``base``, ``scale``, ``deadband``, ``window``,
-    ``reward``), ``randomize`` the domain randomization's ranges (each crane
+    ``reward``, ``start``), ``randomize`` the domain randomization's ranges (each crane
     draws its own plant), ``env_kwargs`` the nominal env's arguments (the
     base policy is designed on that nominal env).
     """
@@ -85,6 +91,11 @@ def make_native_residual_vec_env(
     import crane_envs  # noqa: F401  (registers the ids)
     from agents.residual import build_base_policy, correction_settings
 
+    nominal = gym.make(env_id, **env_kwargs)
+    try:
+        base = build_base_policy(env_id, str(residual["base"]), nominal)
+    finally:
+        nominal.close()
     vec = gym.make_vec(
         env_id,
         num_envs=n_envs,
@@ -92,11 +103,6 @@ def make_native_residual_vec_env(
         randomize=dict(randomize) if randomize else None,
         **env_kwargs,
     )
-    nominal = gym.make(env_id, **env_kwargs)
-    try:
-        base = build_base_policy(env_id, str(residual["base"]), nominal)
-    finally:
-        nominal.close()
     adapter = _residual_class()(
         vec.unwrapped, base, reward=residual.get("reward"), **correction_settings(residual)
     )
