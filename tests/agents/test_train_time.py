@@ -16,8 +16,13 @@ def test_train_time_prints_the_wall_time_and_the_sweep_beside_the_shipped_agent(
         ["--agents", "planar", "--timesteps", "256", "--seeds", "1", "--out", str(tmp_path)]
     )
     out = capsys.readouterr().out
-    assert code == 0  # 256 steps train far within the 60 s
-    assert "| planar |" in out and "| 60 | yes |" in out
+    # the row of the planar agent: its steps, wall time, target and verdict; the exit
+    # code follows the verdict (no assertion on the time itself: tests never time)
+    (row,) = [line for line in out.splitlines() if line.startswith("| planar |")]
+    cells = [c.strip() for c in row.strip("|").split("|")]
+    assert int(cells[1].replace(",", "")) >= 256 and float(cells[2]) > 0 and cells[3] == "60"
+    assert cells[4] in ("yes", "no") and code == (0 if cells[4] == "yes" else 1)
+    assert (float(cells[2]) <= 60.0) == (cells[4] == "yes")
     # the sweep: the analytical baseline, the retrained and the shipped agent
     for name in ("`zvd`", "`planar-s0`", "`planar-ppo-residual`"):
         assert name in out
