@@ -685,7 +685,9 @@ class PlanarCraneBatch(CraneBatch[PlanarCraneConfig]):
         """Each crane's cable length (m)."""
         if self._hoist >= 0:
             return self.drives[self._hoist].position
-        return self._fixed_length
+        view = self._fixed_length.view()
+        view.setflags(write=False)  # set by load() alone
+        return view
 
     @property
     def cable_rate(self) -> FloatArray:
