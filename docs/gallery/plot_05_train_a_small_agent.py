@@ -26,7 +26,9 @@ stable-baselines3 and PyTorch).
 # it with a small bounded correction (at most 30 % of top speed). Each
 # training episode is one such window, on a plant whose natural frequency is
 # drawn within ±20 % of the nominal one (domain randomization), so the agent
-# learns to correct the frequency errors ZVD is sensitive to.
+# learns to correct the frequency errors ZVD is sensitive to. The episodes
+# run on the native vector env: 32 cranes in one physics batch, each with its
+# own drawn plant, all starting the same move so that their windows coincide.
 # :func:`~agents.train.load_config` resolves the configuration, the env's
 # block over the ``default`` one:
 
@@ -61,7 +63,7 @@ print(f"{'network':12s} {config['policy_kwargs']['net_arch']}")
 # -----
 #
 # :func:`agents.train.train` is what ``python -m agents.train`` runs. We pass
-# a small ``timesteps`` (six PPO updates of 2048 steps) and a temporary
+# a small ``timesteps`` (three PPO updates of 32 cranes x 128 steps) and a temporary
 # run folder, evaluate every 4096 steps on three full episodes of the
 # training band and keep one checkpoint, at the end. The seed makes the run
 # repeatable on the same machine (another CPU's arithmetic may move the last
