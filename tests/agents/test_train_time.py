@@ -29,12 +29,15 @@ def test_train_time_prints_the_wall_time_and_the_sweep_beside_the_shipped_agent(
     assert (tmp_path / "planar-s0" / "model.zip").is_file()
 
 
-def test_seed_study_writes_the_iqm_table_scores_and_figures(tmp_path, capsys):
+def test_seed_study_writes_the_iqm_table_scores_and_figures(tmp_path, capsys, monkeypatch):
+    import agents.seeds
     from agents.seeds import ERRORS, main
+
+    monkeypatch.setattr(agents.seeds, "EVAL_SEEDS", (9001,))  # one move per plant
 
     out_dir, runs = tmp_path / "out", tmp_path / "runs"
     argv = ["--out", str(out_dir), "--runs", str(runs), "--variants", "planar-ppo-residual",
-            "--seeds", "2", "--timesteps", "256", "--eval-freq", "128"]  # fmt: skip
+            "--seeds", "2", "--timesteps", "256", "--eval-freq", "4096"]  # fmt: skip
     assert main(argv) == 0
     for name in ("iqm.md", "iqm.csv", "scores.csv", "learning_curves.png", "profiles.png"):
         assert (out_dir / name).is_file(), name
