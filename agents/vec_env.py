@@ -28,6 +28,7 @@ unless the config says ``vec_env: dummy``.
 
 from __future__ import annotations
 
+import functools
 import time
 from collections.abc import Mapping, Sequence
 from typing import Any
@@ -88,14 +89,10 @@ def make_native_residual_vec_env(
     """
     import gymnasium as gym
 
-    import crane_envs  # noqa: F401  (registers the ids)
-    from agents.residual import build_base_policy, correction_settings
+    from agents.residual import correction_settings
+    from agents.train import residual_base
 
-    nominal = gym.make(env_id, **env_kwargs)
-    try:
-        base = build_base_policy(env_id, str(residual["base"]), nominal)
-    finally:
-        nominal.close()
+    base = residual_base(env_id, env_kwargs, residual)  # checks the block's keys too
     vec = gym.make_vec(
         env_id,
         num_envs=n_envs,
@@ -120,14 +117,9 @@ def __getattr__(name: str) -> Any:
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
-_PLUMBING: Any = None
-
-
+@functools.cache
 def _plumbing_class() -> Any:
     """Return the class of the SB3 ``VecEnv`` methods both adapters share (built once)."""
-    global _PLUMBING
-    if _PLUMBING is not None:
-        return _PLUMBING
     base = _vec_env_base()
 
     class _Plumbing(base):  # type: ignore[misc, valid-type]
@@ -169,17 +161,11 @@ def _plumbing_class() -> Any:
             """No rendering."""
             return [None for _ in range(self.num_envs)]
 
-    _PLUMBING = _Plumbing
-    return _PLUMBING
+    return _Plumbing
 
 
-_ADAPTER: Any = None
-
-
+@functools.cache
 def _adapter_class() -> Any:
-    global _ADAPTER
-    if _ADAPTER is not None:
-        return _ADAPTER
     base = _plumbing_class()
 
     class NativeVecEnv(base):  # type: ignore[misc, valid-type]
@@ -257,17 +243,11 @@ def _adapter_class() -> Any:
                 self._lengths[ended] = 0
             return obs, rewards.astype(np.float32), dones, infos
 
-    _ADAPTER = NativeVecEnv
-    return _ADAPTER
+    return NativeVecEnv
 
 
-_RESIDUAL: Any = None
-
-
+@functools.cache
 def _residual_class() -> Any:
-    global _RESIDUAL
-    if _RESIDUAL is not None:
-        return _RESIDUAL
     base_class = _plumbing_class()
     from agents.residual import ResidualCommand, outcome_reward, reward_weights
 
@@ -457,5 +437,4 @@ def _residual_class() -> Any:
             obs = self._start()
             return obs, rewards.astype(np.float32), np.ones(n, dtype=bool), infos
 
-    _RESIDUAL = NativeResidualVecEnv
-    return _RESIDUAL
+    return NativeResidualVecEnv
