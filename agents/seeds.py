@@ -16,8 +16,9 @@ in ``DIR``:
   the move time (s) over all seeds x plants, each with a 95 % stratified
   bootstrap interval (:func:`stratified_bootstrap_ci`: seeds resampled
   within each plant, as rliable does, through :func:`scipy.stats.bootstrap`),
-  the median and the worst seed, and the analytical baseline (ZVD, MI-ZVD)
-  on the same episodes;
+  the best, median and worst seed (each seed's mean over the plants), and,
+  on the same episodes, the analytical baseline (ZVD, MI-ZVD) and the
+  shipped agent of the same kind where there is one;
 * ``scores.csv``: every (variant, seed, plant) score;
 * ``learning_curves.png``: the IQM over seeds of the training-time
   evaluation (each run's residual swing and move time on 4 episodes of its
@@ -35,6 +36,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import dataclasses
 import json
 import math
 import sys
@@ -86,6 +88,9 @@ class Variant:
         The analytical policy reported beside it.
     description : str
         One line for the table.
+    shipped : str or None
+        The shipped agent of the same kind (a folder of ``agents/models``),
+        evaluated on the same episodes, or None.
     """
 
     algo: str
@@ -93,15 +98,26 @@ class Variant:
     hyperparams: Mapping[str, Any] = field(default_factory=dict)
     baseline: str = "zvd"
     description: str = ""
+    shipped: str | None = None
 
 
 _PLANAR_RESIDUAL = {"base": "zvd", "scale": 0.3, "deadband": 0.01, "window": 0.4}
 VARIANTS: dict[str, Variant] = {
     "planar-ppo-residual": Variant(
-        "ppo", PLANAR, {}, "zvd", "PPO correcting ZVD after its command (0.4 s window)"
+        "ppo",
+        PLANAR,
+        {},
+        "zvd",
+        "PPO correcting ZVD after its command (0.4 s window)",
+        "planar-ppo-residual",
     ),
     "tower-ppo-residual": Variant(
-        "ppo", TOWER, {}, "mi_zvd", "PPO correcting robust_slew after its command (1.5 s)"
+        "ppo",
+        TOWER,
+        {},
+        "mi_zvd",
+        "PPO correcting robust_slew after its command (1.5 s)",
+        "tower-ppo-residual",
     ),
     "planar-sac-residual": Variant(
         "sac",
@@ -230,6 +246,7 @@ def performance_profile(
 
 # ---------------------------------------------------------------- the study
 def _evaluate(runs: Sequence[Path], env_id: str, baseline: str) -> Any:
+    """Evaluate ``runs`` (a shipped agent among them) and ``baseline`` on the plants."""
     from agents.compare import policy_specs
     from baselines.evaluation import DRIVES, evaluate, frequency_scenarios, nominal_scenarios
     from baselines.evaluation import policy_specs as baseline_specs
@@ -386,15 +403,14 @@ def main(argv: Sequence[str] | None = None) -> int:
         for name in args.variants:
             variant = VARIANTS[name]
             if args.timesteps is not None:
-                variant = Variant(
-                    variant.algo,
-                    variant.env_id,
-                    {**variant.hyperparams, "n_timesteps": args.timesteps},
-                    variant.baseline,
-                    variant.description,
+                variant = dataclasses.replace(
+                    variant, hyperparams={**variant.hyperparams, "n_timesteps": args.timesteps}
                 )
             runs = _train_variant(name, variant, seeds, args.runs, args.eval_freq)
-            result = _evaluate(runs, variant.env_id, variant.baseline)
+            from agents.compare import MODELS
+
+            shipped = [MODELS / variant.shipped] if variant.shipped else []
+            result = _evaluate([*runs, *shipped], variant.env_id, variant.baseline)
             swing = np.array([_scores(result, r.name, "residual_swing") for r in runs])
             move = np.array([_scores(result, r.name, "move_time") for r in runs])
             for seed, s_row, m_row in zip(seeds, swing, move, strict=True):
@@ -403,30 +419,40 @@ def main(argv: Sequence[str] | None = None) -> int:
             base_s = _scores(result, variant.baseline, "residual_swing")
             base_m = _scores(result, variant.baseline, "move_time")
             per_seed = swing.mean(axis=1)
+            ship = [
+                (float(_scores(result, p.name, "residual_swing").mean()),
+                 float(_scores(result, p.name, "move_time").mean()))
+                for p in shipped
+            ]  # fmt: skip
             rows.append({
                 "variant": name,
                 "description": variant.description,
                 "seeds": len(runs),
                 "swing": stratified_bootstrap_ci(swing),
                 "move": stratified_bootstrap_ci(move),
+                "best_seed": float(np.min(per_seed)),
                 "median_seed": float(np.median(per_seed)),
                 "worst_seed": float(np.max(per_seed)),
                 "baseline": variant.baseline,
                 "baseline_swing": float(base_s.mean()),
                 "baseline_move": float(base_m.mean()),
+                "shipped": ship[0] if ship else None,
             })  # fmt: skip
             curves[name] = _curve(runs)
             profiles[name] = swing
     with open(out / "iqm.csv", "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(["variant", "seeds", "iqm_swing_deg", "ci_low", "ci_high", "iqm_move_s",
-                    "move_ci_low", "move_ci_high", "median_seed_deg", "worst_seed_deg",
-                    "baseline", "baseline_swing_deg", "baseline_move_s"])  # fmt: skip
+                    "move_ci_low", "move_ci_high", "best_seed_deg", "median_seed_deg",
+                    "worst_seed_deg", "baseline", "baseline_swing_deg", "baseline_move_s",
+                    "shipped_swing_deg", "shipped_move_s"])  # fmt: skip
         for r in rows:
+            sh = r["shipped"]
             w.writerow([r["variant"], r["seeds"], *(f"{v:.4g}" for v in r["swing"]),
-                        *(f"{v:.4g}" for v in r["move"]), f"{r['median_seed']:.4g}",
-                        f"{r['worst_seed']:.4g}", r["baseline"], f"{r['baseline_swing']:.4g}",
-                        f"{r['baseline_move']:.4g}"])  # fmt: skip
+                        *(f"{v:.4g}" for v in r["move"]), f"{r['best_seed']:.4g}",
+                        f"{r['median_seed']:.4g}", f"{r['worst_seed']:.4g}", r["baseline"],
+                        f"{r['baseline_swing']:.4g}", f"{r['baseline_move']:.4g}",
+                        *((f"{sh[0]:.4g}", f"{sh[1]:.4g}") if sh else ("", ""))])  # fmt: skip
     lines = [
         "# Learned agents over many seeds",
         "",
@@ -437,16 +463,20 @@ def main(argv: Sequence[str] | None = None) -> int:
         f"Produced by `python -m agents.seeds --out {out}`. {machine_caption()}",
         "",
         "| variant | what | seeds | IQM residual (deg) [95 % CI] | IQM move time (s) [95 % CI] "
-        "| median seed (deg) | worst seed (deg) | baseline: mean residual (deg) / move time (s) |",
+        "| seeds' mean residual (deg): best / median / worst "
+        "| baseline: mean residual (deg) / move time (s) "
+        "| shipped agent: mean residual (deg) / move time (s) |",
         "|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
-        s, m = r["swing"], r["move"]
+        s, m, sh = r["swing"], r["move"], r["shipped"]
+        shipped_cell = f"{sh[0]:.3f} / {sh[1]:.2f}" if sh else "none"
         lines.append(
             f"| `{r['variant']}` | {r['description']} | {r['seeds']} | {s[0]:.3f} "
             f"[{s[1]:.3f}, {s[2]:.3f}] | {m[0]:.2f} [{m[1]:.2f}, {m[2]:.2f}] | "
-            f"{r['median_seed']:.3f} | {r['worst_seed']:.3f} | `{r['baseline']}` "
-            f"{r['baseline_swing']:.3f} / {r['baseline_move']:.2f} |"
+            f"{r['best_seed']:.3f} / {r['median_seed']:.3f} / {r['worst_seed']:.3f} | "
+            f"`{r['baseline']}` {r['baseline_swing']:.3f} / {r['baseline_move']:.2f} | "
+            f"{shipped_cell} |"
         )
     figures = [
         "",

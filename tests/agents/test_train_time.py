@@ -46,6 +46,10 @@ def test_seed_study_writes_the_iqm_table_scores_and_figures(tmp_path, capsys, mo
     assert len(rows) == 2 * len(ERRORS)
     table = (out_dir / "iqm.md").read_text()
     assert "| `planar-ppo-residual` |" in table and "`zvd`" in table
+    # the shipped agent of the same kind, on the same episodes, in the last column
+    (row,) = [line for line in table.splitlines() if line.startswith("| `planar-ppo-residual`")]
+    shipped = row.strip("|").split("|")[-1].strip()
+    assert shipped != "none" and float(shipped.split("/")[0]) > 0
     # a second call finds the trained runs and trains nothing
     capsys.readouterr()
     assert main(argv) == 0
