@@ -51,11 +51,13 @@ from numpy.typing import NDArray
 __all__ = [
     "DEFAULT_CORRECTION",
     "DEFAULT_REWARD",
+    "RESIDUAL_KEYS",
     "ResidualCommand",
     "ResidualShaping",
     "build_base_policy",
     "correction_settings",
     "outcome_reward",
+    "residual_base",
     "reward_weights",
 ]
 
@@ -126,6 +128,35 @@ def outcome_reward(weights: Mapping[str, float], swing: Any, error: Any) -> Any:
         + weights["incomplete"] * (e > MOVE_POSITION_TOLERANCE)
     )
     return float(r) if r.ndim == 0 else r
+
+
+RESIDUAL_KEYS = ("base", "scale", "deadband", "window", "reward", "start")
+"""Keys of a config's ``residual`` block."""
+
+
+def residual_base(
+    env_id: str, env_kwargs: Mapping[str, Any], residual: Mapping[str, Any], env: Any = None
+) -> Any:
+    """Build a residual agent's base policy on the nominal ``env`` (default: of ``env_kwargs``).
+
+    ``residual`` is a config's ``residual`` block, checked here (its keys
+    among :data:`RESIDUAL_KEYS`, ``base`` given); ``env_kwargs`` are the
+    nominal env's arguments, as ``gymnasium.make`` takes them.
+    """
+    import crane_envs  # noqa: F401  (registers the ids)
+
+    unknown = sorted(set(residual) - set(RESIDUAL_KEYS))
+    if unknown:
+        raise ValueError(f"residual has unknown keys {unknown}; known: {list(RESIDUAL_KEYS)}")
+    if "base" not in residual:
+        raise ValueError("residual needs 'base', the baseline policy to correct (e.g. zvd)")
+    if env is not None:
+        return build_base_policy(env_id, str(residual["base"]), env)
+    nominal = gym.make(env_id, **env_kwargs)
+    try:
+        return build_base_policy(env_id, str(residual["base"]), nominal)
+    finally:
+        nominal.close()
 
 
 def build_base_policy(env_id: str, name: str, env: Any) -> Any:

@@ -42,6 +42,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from agents.archive import NORMALIZATION
+from agents.residual import RESIDUAL_KEYS
 from crane_envs.extras import entry_point
 
 if TYPE_CHECKING:
@@ -175,10 +176,6 @@ def load_config(
     return config
 
 
-RESIDUAL_KEYS = ("base", "scale", "deadband", "window", "reward", "start")
-"""Keys of a config's ``residual`` block (:mod:`agents.residual`)."""
-
-
 def env_kwargs_from_config(env_kwargs: Mapping[str, Any]) -> dict[str, Any]:
     """Return a config's ``env_kwargs`` as env keyword arguments: YAML lists become tuples.
 
@@ -198,24 +195,14 @@ def env_kwargs_from_config(env_kwargs: Mapping[str, Any]) -> dict[str, Any]:
 def residual_base(
     env_id: str, env_kwargs: Mapping[str, Any], residual: Mapping[str, Any], env: Any = None
 ) -> Any:
-    """Build a residual agent's base policy on the nominal ``env`` (default: of ``env_kwargs``)."""
-    import gymnasium as gym
+    """Build a residual agent's base policy on the nominal ``env`` (default: of ``env_kwargs``).
 
-    import crane_envs  # noqa: F401  (registers the ids)
-    from agents.residual import build_base_policy
+    ``env_kwargs`` as a config holds them (YAML lists allowed); see
+    :func:`agents.residual.residual_base`, which checks the ``residual`` block.
+    """
+    from agents.residual import residual_base as build
 
-    unknown = sorted(set(residual) - set(RESIDUAL_KEYS))
-    if unknown:
-        raise ValueError(f"residual has unknown keys {unknown}; known: {list(RESIDUAL_KEYS)}")
-    if "base" not in residual:
-        raise ValueError("residual needs 'base', the baseline policy to correct (e.g. zvd)")
-    if env is not None:
-        return build_base_policy(env_id, str(residual["base"]), env)
-    nominal = gym.make(env_id, **env_kwargs_from_config(env_kwargs))
-    try:
-        return build_base_policy(env_id, str(residual["base"]), nominal)
-    finally:
-        nominal.close()
+    return build(env_id, env_kwargs_from_config(env_kwargs), residual, env)
 
 
 def default_vec_env(env_id: str) -> str:

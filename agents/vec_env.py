@@ -89,8 +89,7 @@ def make_native_residual_vec_env(
     """
     import gymnasium as gym
 
-    from agents.residual import correction_settings
-    from agents.train import residual_base
+    from agents.residual import correction_settings, residual_base
 
     base = residual_base(env_id, env_kwargs, residual)  # checks the block's keys too
     vec = gym.make_vec(
